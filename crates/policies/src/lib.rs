@@ -1,0 +1,1 @@
+//! kestrel-policies: parameterised controllers for kestrel's tasks.

@@ -1,0 +1,5 @@
+//! kestrel-sim: rapier worlds for kestrel's tasks.
+
+pub mod env;
+
+pub use env::{Env, Step};
