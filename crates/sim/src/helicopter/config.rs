@@ -1,0 +1,356 @@
+//! The hover environment's settings, with the published model's values as defaults.
+
+use serde::{Deserialize, Serialize};
+
+use crate::config_error::{InvalidValue, finite, non_negative, positive};
+
+/// Everything that defines the hover environment except the airframe's URDF.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HoverEnvConfig {
+    /// Control period in seconds (the published model: 0.1 s, 10 Hz).
+    pub control_period_s: f64,
+    /// Physics substeps per control period (the published model: 10, i.e. 100 Hz).
+    pub substeps: u32,
+    /// Control steps per episode (60 s by default; the published episode is 6000 steps).
+    pub episode_steps: u32,
+    /// Hover target in world NED coordinates, metres.
+    pub target_m: [f64; 3],
+    /// Where each episode starts, relative to the target, world NED, metres.
+    pub start_offset_m: [f64; 3],
+    /// The starting attitude as roll, pitch, yaw, degrees (zero: level, facing north).
+    pub start_rpy_deg: [f64; 3],
+    /// The identified XCell Tempest hover dynamics.
+    pub model: XCellModel,
+    /// Gust noise added to the accelerations.
+    pub gusts: GustConfig,
+    /// Horizontal wind.
+    pub wind: WindConfig,
+    /// When an episode counts as a crash.
+    pub crash: CrashConfig,
+}
+
+impl Default for HoverEnvConfig {
+    fn default() -> Self {
+        Self {
+            control_period_s: 0.1,
+            substeps: 10,
+            episode_steps: 600,
+            target_m: [0.0; 3],
+            start_offset_m: [0.0; 3],
+            start_rpy_deg: [0.0; 3],
+            model: XCellModel::default(),
+            gusts: GustConfig::default(),
+            wind: WindConfig::default(),
+            crash: CrashConfig::default(),
+        }
+    }
+}
+
+impl HoverEnvConfig {
+    /// The physics time step, seconds.
+    pub fn substep_s(&self) -> f64 {
+        self.control_period_s / f64::from(self.substeps)
+    }
+
+    /// Checks every value is usable; keys are relative to this section.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        positive("control_period_s", self.control_period_s)?;
+        if self.substeps == 0 {
+            return Err(InvalidValue::new("substeps", "an integer >= 1"));
+        }
+        if self.episode_steps == 0 {
+            return Err(InvalidValue::new("episode_steps", "an integer >= 1"));
+        }
+        for (key, values) in [
+            ("target_m", self.target_m),
+            ("start_offset_m", self.start_offset_m),
+            ("start_rpy_deg", self.start_rpy_deg),
+        ] {
+            for (i, v) in values.iter().enumerate() {
+                finite(&format!("{key}[{i}]"), *v)?;
+            }
+        }
+        self.model.validate().map_err(|e| e.within("model"))?;
+        self.gusts.validate().map_err(|e| e.within("gusts"))?;
+        self.wind.validate().map_err(|e| e.within("wind"))?;
+        self.crash.validate().map_err(|e| e.within("crash"))
+    }
+}
+
+/// The published XCell Tempest hover model: body-frame accelerations per unit mass.
+///
+/// ```text
+/// u' = -u_drag (u + wind_u) + n0
+/// v' = -v_drag (v + wind_v) + tail_side_accel + n1
+/// w' = -w_drag w + collective_gain a3 + n2
+/// p' = -p_drag p + aileron_gain a0 + n3
+/// q' = -q_drag q + elevator_gain a1 + n4
+/// r' = -r_drag r + rudder_gain a2 + n5
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct XCellModel {
+    /// Forward drag, 1/s.
+    pub u_drag: f64,
+    /// Sideways drag, 1/s.
+    pub v_drag: f64,
+    /// Vertical drag, 1/s.
+    pub w_drag: f64,
+    /// Roll rate damping, 1/s.
+    pub p_drag: f64,
+    /// Pitch rate damping, 1/s.
+    pub q_drag: f64,
+    /// Yaw rate damping, 1/s.
+    pub r_drag: f64,
+    /// Roll acceleration per unit aileron, rad/s^2.
+    pub aileron_gain: f64,
+    /// Pitch acceleration per unit elevator, rad/s^2.
+    pub elevator_gain: f64,
+    /// Yaw acceleration per unit rudder, rad/s^2.
+    pub rudder_gain: f64,
+    /// Vertical (down) acceleration per unit collective, m/s^2.
+    pub collective_gain: f64,
+    /// Sideways acceleration of the tail rotor's thrust, m/s^2.
+    pub tail_side_accel: f64,
+    /// Gravity, m/s^2 (along world +z, down).
+    pub gravity: f64,
+}
+
+impl Default for XCellModel {
+    fn default() -> Self {
+        Self {
+            u_drag: 0.18,
+            v_drag: 0.43,
+            w_drag: 0.49,
+            p_drag: 12.78,
+            q_drag: 10.12,
+            r_drag: 8.16,
+            aileron_gain: 33.04,
+            elevator_gain: -33.32,
+            rudder_gain: 70.54,
+            collective_gain: -42.15,
+            tail_side_accel: -0.54,
+            gravity: 9.81,
+        }
+    }
+}
+
+impl XCellModel {
+    fn validate(&self) -> Result<(), InvalidValue> {
+        for (key, v) in [
+            ("u_drag", self.u_drag),
+            ("v_drag", self.v_drag),
+            ("w_drag", self.w_drag),
+            ("p_drag", self.p_drag),
+            ("q_drag", self.q_drag),
+            ("r_drag", self.r_drag),
+            ("gravity", self.gravity),
+        ] {
+            non_negative(key, v)?;
+        }
+        for (key, v) in [
+            ("aileron_gain", self.aileron_gain),
+            ("elevator_gain", self.elevator_gain),
+            ("rudder_gain", self.rudder_gain),
+            ("collective_gain", self.collective_gain),
+            ("tail_side_accel", self.tail_side_accel),
+        ] {
+            finite(key, v)?;
+        }
+        Ok(())
+    }
+
+    /// Body-frame linear (m/s^2) and angular (rad/s^2) accelerations, gravity excluded.
+    ///
+    /// `body_vel` and `body_rate` are (u, v, w) and (p, q, r); `body_wind` is the wind in the
+    /// body frame; `action` is (aileron, elevator, rudder, collective), already clipped.
+    pub fn accelerations(
+        &self,
+        body_vel: [f64; 3],
+        body_rate: [f64; 3],
+        body_wind: [f64; 3],
+        action: [f64; 4],
+        noise: &[f64; 6],
+    ) -> ([f64; 3], [f64; 3]) {
+        let [u, v, w] = body_vel;
+        let [p, q, r] = body_rate;
+        let [a0, a1, a2, a3] = action;
+        let linear = [
+            -self.u_drag * (u + body_wind[0]) + noise[0],
+            -self.v_drag * (v + body_wind[1]) + self.tail_side_accel + noise[1],
+            -self.w_drag * w + self.collective_gain * a3 + noise[2],
+        ];
+        let angular = [
+            -self.p_drag * p + self.aileron_gain * a0 + noise[3],
+            -self.q_drag * q + self.elevator_gain * a1 + noise[4],
+            -self.r_drag * r + self.rudder_gain * a2 + noise[5],
+        ];
+        (linear, angular)
+    }
+}
+
+/// Gusts: AR(1) noise on the six accelerations, drawn once per control step.
+///
+/// `n_i <- ar_coefficient * n_i + innovation_gain * N(0, 1) * sigma_i * scale`; the published
+/// model's innovation gain is 0.2 * 2.0 = 0.4.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GustConfig {
+    /// Overall multiplier: 1 is the published gusts, 0 turns them off.
+    pub scale: f64,
+    /// Persistence of the noise from one control step to the next.
+    pub ar_coefficient: f64,
+    /// Gain on each step's fresh Gaussian draw.
+    pub innovation_gain: f64,
+    /// Per-axis standard deviations for (u, v, w, p, q, r).
+    pub sigma: [f64; 6],
+}
+
+impl Default for GustConfig {
+    fn default() -> Self {
+        Self {
+            scale: 1.0,
+            ar_coefficient: 0.8,
+            innovation_gain: 0.4,
+            sigma: [0.1941, 0.2975, 0.6058, 0.1508, 0.2492, 0.0734],
+        }
+    }
+}
+
+impl GustConfig {
+    fn validate(&self) -> Result<(), InvalidValue> {
+        non_negative("scale", self.scale)?;
+        if !(0.0..1.0).contains(&self.ar_coefficient) {
+            return Err(InvalidValue::new(
+                "ar_coefficient",
+                format!("a number in [0, 1) (got {})", self.ar_coefficient),
+            ));
+        }
+        non_negative("innovation_gain", self.innovation_gain)?;
+        for (i, s) in self.sigma.iter().enumerate() {
+            non_negative(&format!("sigma[{i}]"), *s)?;
+        }
+        Ok(())
+    }
+}
+
+/// Which horizontal wind blows during an episode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WindKind {
+    /// Still air.
+    None,
+    /// The 2008 competition: constant per episode, each component `max_speed * U(-1, 1)`.
+    Constant,
+    /// The 2009 competition: per component `amplitude * sin(2 pi f t + phase) + centre`, with
+    /// amplitude and centre `max_speed * U(0, 1)`, f `max_frequency * U(0, 1)`, phase
+    /// `2 pi U(0, 1)`.
+    Sinusoidal,
+}
+
+/// Horizontal wind, drawn per episode from the scenario seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WindConfig {
+    /// The wind model.
+    pub kind: WindKind,
+    /// Speed scale, m/s.
+    pub max_speed_m_s: f64,
+    /// Frequency scale of the sinusoidal wind, Hz.
+    pub max_frequency_hz: f64,
+}
+
+impl Default for WindConfig {
+    fn default() -> Self {
+        Self {
+            kind: WindKind::None,
+            max_speed_m_s: 5.0,
+            max_frequency_hz: 10.0,
+        }
+    }
+}
+
+impl WindConfig {
+    fn validate(&self) -> Result<(), InvalidValue> {
+        non_negative("max_speed_m_s", self.max_speed_m_s)?;
+        non_negative("max_frequency_hz", self.max_frequency_hz)
+    }
+}
+
+/// The published crash rule, checked every physics substep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CrashConfig {
+    /// Largest allowed |x|, |y| (and |z| when `check_altitude`) from the target, metres.
+    pub max_position_m: f64,
+    /// Also apply the position bound to altitude. The original code never checks z; kestrel
+    /// does by default, so a helicopter cannot fall or climb away unpunished.
+    pub check_altitude: bool,
+    /// Largest allowed world velocity component, m/s.
+    pub max_velocity_m_s: f64,
+    /// Largest allowed body rate component, rad/s.
+    pub max_rate_rad_s: f64,
+    /// Largest allowed tilt from level, degrees (|q_w| >= cos(max_tilt / 2)).
+    pub max_tilt_deg: f64,
+}
+
+impl Default for CrashConfig {
+    fn default() -> Self {
+        Self {
+            max_position_m: 20.0,
+            check_altitude: true,
+            max_velocity_m_s: 5.0,
+            max_rate_rad_s: 4.0 * std::f64::consts::PI,
+            max_tilt_deg: 30.0,
+        }
+    }
+}
+
+impl CrashConfig {
+    fn validate(&self) -> Result<(), InvalidValue> {
+        positive("max_position_m", self.max_position_m)?;
+        positive("max_velocity_m_s", self.max_velocity_m_s)?;
+        positive("max_rate_rad_s", self.max_rate_rad_s)?;
+        if !(self.max_tilt_deg > 0.0 && self.max_tilt_deg < 180.0) {
+            return Err(InvalidValue::new(
+                "max_tilt_deg",
+                format!("a number in (0, 180) (got {})", self.max_tilt_deg),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The cost of one step spent crashed: the worst cost a flying helicopter can score in
+    /// a step (every error at its bound), as the published penalty is built; about 1748.8
+    /// with the defaults.
+    pub fn penalty_per_step(&self) -> f64 {
+        let half_tilt = (self.max_tilt_deg / 2.0).to_radians();
+        3.0 * self.max_position_m.powi(2)
+            + 3.0 * self.max_rate_rad_s.powi(2)
+            + 3.0 * self.max_velocity_m_s.powi(2)
+            + (1.0 - half_tilt.cos().powi(2))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn published_crash_penalty() {
+        let p = CrashConfig::default().penalty_per_step();
+        assert!((p - 1748.8).abs() < 0.05, "{p}");
+    }
+
+    #[test]
+    fn defaults_validate_and_bad_values_name_their_key() {
+        HoverEnvConfig::default().validate().unwrap();
+        let mut c = HoverEnvConfig::default();
+        c.gusts.ar_coefficient = 1.5;
+        assert_eq!(c.validate().unwrap_err().key, "gusts.ar_coefficient");
+        let mut c = HoverEnvConfig::default();
+        c.substeps = 0;
+        assert_eq!(c.validate().unwrap_err().key, "substeps");
+    }
+}
