@@ -42,6 +42,16 @@ pub const WEAK_BASELINE: [f64; 12] = [
     0.0, 0.09845, // rudder
 ];
 
+/// Each parameter's typical magnitude: the unit in which searches perturb and step it.
+/// Position gains are a few hundredths (an error of metres must not saturate the controls),
+/// attitude gains a few tenths.
+pub const HOVER_PARAM_SCALE: [f64; 12] = [
+    0.05, 0.1, // collective
+    0.02, 0.03, 0.05, 0.4, // elevator
+    0.02, 0.03, 0.05, 0.4, // aileron
+    0.05, 0.1, // rudder
+];
+
 /// Fixed offsets and saturation bounds: the parts of the controller that are not searched.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

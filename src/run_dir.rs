@@ -1,0 +1,241 @@
+//! The run directory a search writes: summary.json, history.csv, params.toml, curve.svg,
+//! trajectory.csv.
+//!
+//! Every file is written to a temporary name and renamed into place, so a reader (or a run
+//! killed mid-write) never sees half a file. summary.json is written last: its presence
+//! marks a completed run, which a new run refuses to overwrite unless forced.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use kestrel_optim::IterationRecord;
+use serde::Serialize;
+
+use crate::error::InputError;
+
+/// The files of a run directory.
+pub const SUMMARY: &str = "summary.json";
+/// See [`SUMMARY`].
+pub const HISTORY: &str = "history.csv";
+/// See [`SUMMARY`].
+pub const PARAMS: &str = "params.toml";
+/// See [`SUMMARY`].
+pub const CURVE: &str = "curve.svg";
+/// See [`SUMMARY`].
+pub const TRAJECTORY: &str = "trajectory.csv";
+
+/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, path)
+}
+
+/// The default run directory: `runs/<task>-<UTC time>`.
+pub fn default_dir(task: &str) -> PathBuf {
+    let stamp = humantime::format_rfc3339_seconds(std::time::SystemTime::now())
+        .to_string()
+        .replace([':', '-'], "");
+    PathBuf::from("runs").join(format!("{task}-{stamp}"))
+}
+
+/// Creates `dir` for a new run; refuses a directory holding a completed run unless `force`.
+pub fn prepare(dir: &Path, force: bool) -> Result<(), InputError> {
+    if dir.join(SUMMARY).exists() && !force {
+        return Err(InputError::new(format!(
+            "{}: holds a completed run ({SUMMARY} exists); choose another --out or pass --force \
+             to overwrite it",
+            dir.display()
+        )));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| {
+        InputError::new(format!("{}: cannot create run directory: {e}", dir.display()))
+    })
+}
+
+/// history.csv's text for `records`.
+pub fn history_csv(records: &[IterationRecord]) -> String {
+    let mut out = String::from(
+        "iteration,objective,gradient_norm,step_norm,rollouts,seconds,terminated,diverged\n",
+    );
+    for r in records {
+        out.push_str(&format!(
+            "{},{},{},{},{},{:.3},{},{}\n",
+            r.iteration,
+            r.objective,
+            r.gradient_norm,
+            r.step_norm,
+            r.rollouts,
+            r.seconds,
+            r.terminated,
+            r.diverged
+        ));
+    }
+    out
+}
+
+/// CSV text for serialisable rows (header from the field names).
+pub fn rows_csv<T: Serialize>(rows: &[T]) -> std::io::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.serialize(row).map_err(std::io::Error::other)?;
+    }
+    w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))
+}
+
+/// params.toml's text: the task and its named parameters.
+pub fn params_toml(task: &str, names_values: &[(&str, f64)]) -> String {
+    let mut out = format!(
+        "# kestrel {task} parameters, loadable with\n\
+         #   kestrel eval --config CONFIG --params THIS_FILE\n\
+         task = \"{task}\"\n\n[params]\n"
+    );
+    for (name, value) in names_values {
+        // Rust prints the shortest decimal that reads back as the same f64, so the file
+        // round-trips exactly and is byte-identical for identical parameters.
+        out.push_str(&format!("{name} = {}\n", toml::Value::Float(*value)));
+    }
+    out
+}
+
+/// Reads a params.toml for `task` with parameters `names`, in that order.
+pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, InputError> {
+    let file = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::new(format!("{file}: cannot read parameters: {e}")))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| InputError::new(format!("{file}: invalid TOML: {}", e.message())))?;
+    match table.get("task").and_then(|t| t.as_str()) {
+        Some(t) if t == task => {}
+        other => {
+            return Err(InputError::new(format!(
+                "{file}: key `task` is {other:?}, expected \"{task}\""
+            )));
+        }
+    }
+    let params = table.get("params").and_then(|p| p.as_table()).ok_or_else(|| {
+        InputError::new(format!("{file}: missing table [params]"))
+    })?;
+    if let Some(unknown) = params.keys().find(|k| !names.contains(&k.as_str())) {
+        return Err(InputError::new(format!(
+            "{file}: key `params.{unknown}` is not a {task} parameter (expected {names:?})"
+        )));
+    }
+    names
+        .iter()
+        .map(|name| {
+            let value = params.get(*name).ok_or_else(|| {
+                InputError::new(format!("{file}: missing key `params.{name}`"))
+            })?;
+            let v = value
+                .as_float()
+                .or_else(|| value.as_integer().map(|i| i as f64))
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    InputError::new(format!(
+                        "{file}: key `params.{name}` must be a finite number (got {value})"
+                    ))
+                })?;
+            Ok(v)
+        })
+        .collect()
+}
+
+/// The learning curve: mean return against rollouts, with the held-out scores of the
+/// initial and final parameters.
+pub fn curve_svg(
+    title: &str,
+    records: &[IterationRecord],
+    held_out: [(u64, f64); 2],
+) -> Result<String, String> {
+    use plotters::prelude::*;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let points: Vec<(f64, f64)> = records
+            .iter()
+            .map(|r| (r.rollouts as f64, r.objective))
+            .collect();
+        let all_y = points.iter().map(|p| p.1).chain(held_out.iter().map(|h| h.1));
+        let (lo, hi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+            (lo.min(y), hi.max(y))
+        });
+        let (lo, hi) = if lo.is_finite() && hi > lo {
+            let pad = 0.05 * (hi - lo);
+            (lo - pad, hi + pad)
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        let x_max = points
+            .iter()
+            .map(|p| p.0)
+            .chain(held_out.iter().map(|h| h.0 as f64))
+            .fold(1.0, f64::max);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..x_max * 1.02, lo..hi)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("rollouts")
+            .y_desc("mean episode return")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(LineSeries::new(points, &BLUE))
+            .map_err(|e| e.to_string())?
+            .label("search scenarios")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE));
+        chart
+            .draw_series(
+                held_out
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x as f64, y), 5, RED.filled())),
+            )
+            .map_err(|e| e.to_string())?
+            .label("held-out evaluation (initial, final)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_round_trip_exactly() {
+        let dir = std::env::temp_dir().join(format!("kestrel-params-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("params.toml");
+        let values = [("a", 0.1 + 0.2), ("b", -1e-17), ("c", 3.0)];
+        write_atomic(&path, params_toml("hover", &values).as_bytes()).unwrap();
+        let back = read_params(&path, "hover", &["a", "b", "c"]).unwrap();
+        assert_eq!(back, vec![0.1 + 0.2, -1e-17, 3.0]);
+        let err = read_params(&path, "gait", &["a", "b", "c"]).unwrap_err();
+        assert!(err.message().contains("task"), "{err}");
+        let err = read_params(&path, "hover", &["a", "b"]).unwrap_err();
+        assert!(err.message().contains("params.c"), "{err}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}

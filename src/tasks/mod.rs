@@ -1,0 +1,29 @@
+//! The tasks kestrel searches: each a config, an objective and its metrics.
+
+pub mod hover;
+
+use serde::{Deserialize, Serialize};
+
+/// `[eval]`: the held-out evaluation of the initial and final parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EvalSection {
+    /// Held-out episodes (scenarios the search never saw).
+    pub episodes: usize,
+}
+
+impl Default for EvalSection {
+    fn default() -> Self {
+        Self { episodes: 20 }
+    }
+}
+
+impl EvalSection {
+    /// Checks the section.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        if self.episodes == 0 {
+            return Err(("eval.episodes".into(), "must be >= 1".into()));
+        }
+        Ok(())
+    }
+}
