@@ -1,1 +1,80 @@
+//! kestrel-optim: policy search over any objective.
+//!
+//! A task implements [`Objective`] (parameters and a scenario seed in, an episode return
+//! out); this crate searches it. It depends on no simulator: kestrel's hover and gait tasks
+//! are two users, a user's own crate can be another.
+//!
+//! - [`Evaluator`] runs batches of rollouts on a rayon pool, bit-identically for any thread
+//!   count.
+//! - [`Seeding`] and [`SeedStreams`] decide which scenarios each rollout sees; held-out
+//!   evaluation seeds are guaranteed disjoint from search seeds.
+//! - [`Estimator`] implements the lecture's gradient estimators ([`Method`]): forward,
+//!   central and least-squares finite differences, action- and parameter-space likelihood
+//!   ratio, and Kohl & Stone's search.
+//! - [`Search`] runs the loop from a [`SearchConfig`], with a serialisable [`SearchState`]
+//!   for checkpoints, and [`step::StepRule`]s: fixed, normalised, Adam.
+//! - [`study`] measures each estimator's error against the number of rollouts.
+//! - [`testing`] has objectives with gradients known in closed form.
+//!
+//! ```
+//! use kestrel_optim::prelude::*;
+//!
+//! /// Find the x maximising -(x - 3)^2 + noise.
+//! struct Noisy;
+//! impl Objective for Noisy {
+//!     fn dim(&self) -> usize { 1 }
+//!     fn rollout(&self, p: &[f64], seed: u64) -> Rollout {
+//!         let noise = ScenarioRng::new(seed).normal();
+//!         Rollout::completed(-(p[0] - 3.0).powi(2) + 0.1 * noise, 1)
+//!     }
+//! }
+//! let config: SearchConfig = toml::from_str(r#"
+//!     method = "central"
+//!     seeding = "common"
+//!     iterations = 60
+//!     step_size = 0.1
+//! "#).unwrap();
+//! let mut search = Search::new(config, ParamSpace::unit(1), vec![0.0]).unwrap();
+//! let eval = Evaluator::new(2).unwrap();
+//! search.run(&eval, &Noisy, |_, _| Control::Continue).unwrap();
+//! assert!((search.state().theta[0] - 3.0).abs() < 0.2);
+//!
+//! // Score the result on scenarios the search never saw.
+//! let held_out = search.seeds().held_out_seeds(20);
+//! let score = eval.evaluate(&Noisy, &search.state().theta, &held_out);
+//! assert!(score.mean_return > -0.1);
+//! ```
 
+#![warn(missing_docs)]
+
+mod config;
+mod error;
+mod estimators;
+mod evaluate;
+pub mod linalg;
+mod objective;
+mod search;
+pub mod seeding;
+mod space;
+pub mod step;
+pub mod study;
+pub mod testing;
+
+pub use config::SearchConfig;
+pub use error::OptimError;
+pub use estimators::{Estimate, Estimator, EstimatorSettings, Method};
+pub use evaluate::{Evaluation, Evaluator, ExploreJob, Job, RolloutCounts};
+pub use objective::{ExploredRollout, ExploringObjective, Objective, Rollout, RolloutStatus};
+pub use search::{Control, Finish, IterationRecord, Search, SearchState};
+pub use seeding::{ScenarioPlan, ScenarioRng, SeedStreams, Seeding, is_held_out_seed};
+pub use space::ParamSpace;
+pub use step::{AdamParams, AdamState, StepRule};
+
+/// The names a task or CLI needs: `use kestrel_optim::prelude::*;`.
+pub mod prelude {
+    pub use crate::{
+        Control, Estimator, EstimatorSettings, Evaluator, ExploredRollout, ExploringObjective,
+        IterationRecord, Method, Objective, OptimError, ParamSpace, Rollout, RolloutStatus,
+        ScenarioRng, Search, SearchConfig, SearchState, SeedStreams, Seeding, StepRule,
+    };
+}

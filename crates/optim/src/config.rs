@@ -1,0 +1,175 @@
+//! The search's configuration: a plain struct read from the `[search]` table of a task
+//! config.
+
+use crate::{AdamParams, EstimatorSettings, Method, OptimError, Seeding, StepRule};
+use serde::{Deserialize, Serialize};
+
+/// Search configuration. Every key has a default; unknown keys are rejected.
+///
+/// ```
+/// use kestrel_optim::{Method, SearchConfig};
+/// let config: SearchConfig = toml::from_str(r#"
+///     method = "kohl-stone"
+///     iterations = 20
+/// "#).unwrap();
+/// assert_eq!(config.method, Method::KohlStone);
+/// assert_eq!(config.step_size(), 2.0); // Kohl & Stone's eta, in units of eps
+/// config.validate().unwrap();
+///
+/// let bad: Result<SearchConfig, _> = toml::from_str("epsilon = 0.1");
+/// assert!(bad.is_err());
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SearchConfig {
+    /// Gradient estimator. Default `central`.
+    pub method: Method,
+    /// Scenario seeding. Default `common`.
+    pub seeding: Seeding,
+    /// Iterations to run. Default 50.
+    pub iterations: u64,
+    /// Scenarios per evaluated point (lr-action: scenarios, each explored `perturbations`
+    /// times). Default 4.
+    pub episodes: usize,
+    /// Finite-difference and Kohl & Stone perturbation, in scale units. Default 0.05.
+    pub eps: f64,
+    /// Step rule. Default `normalised`.
+    pub step_rule: StepRule,
+    /// Step size in scale units; for `kohl-stone` in units of eps (the paper's eta).
+    /// Default 0.1, and 2.0 for `kohl-stone`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_size: Option<f64>,
+    /// Regression points m (default 2n), Kohl & Stone policies t (default 15), lr-parameter
+    /// antithetic pairs (default n), lr-action explorations per scenario (default 4).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perturbations: Option<usize>,
+    /// Exploration standard deviation: scale units for `lr-parameter`, action units for
+    /// `lr-action`. Default 0.1.
+    pub sigma: f64,
+    /// Master seed of every random stream. Default 0.
+    pub seed: u64,
+    /// Adam's first-moment decay. Default 0.9.
+    pub adam_beta1: f64,
+    /// Adam's second-moment decay. Default 0.999.
+    pub adam_beta2: f64,
+    /// Adam's denominator guard. Default 1e-8.
+    pub adam_epsilon: f64,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        let adam = AdamParams::default();
+        Self {
+            method: Method::default(),
+            seeding: Seeding::default(),
+            iterations: 50,
+            episodes: 4,
+            eps: 0.05,
+            step_rule: StepRule::default(),
+            step_size: None,
+            perturbations: None,
+            sigma: 0.1,
+            seed: 0,
+            adam_beta1: adam.beta1,
+            adam_beta2: adam.beta2,
+            adam_epsilon: adam.epsilon,
+        }
+    }
+}
+
+fn positive(key: &str, v: f64) -> Result<(), OptimError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(OptimError::invalid(
+            format!("search.{key}"),
+            format!("must be > 0 (got {v})"),
+        ))
+    }
+}
+
+fn unit_interval(key: &str, v: f64) -> Result<(), OptimError> {
+    if (0.0..1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(OptimError::invalid(
+            format!("search.{key}"),
+            format!("must be in [0, 1) (got {v})"),
+        ))
+    }
+}
+
+impl SearchConfig {
+    /// The step size in effect (see [`SearchConfig::step_size`](field@SearchConfig::step_size)).
+    pub fn step_size(&self) -> f64 {
+        self.step_size.unwrap_or(match self.method {
+            Method::KohlStone => 2.0,
+            _ => 0.1,
+        })
+    }
+
+    /// The step size in scale units: for `kohl-stone`, `step_size * eps`.
+    pub fn scaled_step_size(&self) -> f64 {
+        match self.method {
+            Method::KohlStone => self.step_size() * self.eps,
+            _ => self.step_size(),
+        }
+    }
+
+    /// The perturbation count in effect for `dim` parameters.
+    pub fn perturbations(&self, dim: usize) -> usize {
+        self.perturbations
+            .unwrap_or_else(|| self.method.default_perturbations(dim))
+    }
+
+    /// Adam's hyper-parameters.
+    pub fn adam(&self) -> AdamParams {
+        AdamParams {
+            beta1: self.adam_beta1,
+            beta2: self.adam_beta2,
+            epsilon: self.adam_epsilon,
+        }
+    }
+
+    /// The estimator settings for an objective of `dim` parameters.
+    pub fn estimator_settings(&self, dim: usize) -> EstimatorSettings {
+        EstimatorSettings {
+            method: self.method,
+            seeding: self.seeding,
+            episodes: self.episodes,
+            eps: self.eps,
+            perturbations: self.perturbations(dim),
+            sigma: self.sigma,
+        }
+    }
+
+    /// Check every value that does not depend on the task; the error names the key
+    /// (`search.eps must be > 0 (got 0)`).
+    pub fn validate(&self) -> Result<(), OptimError> {
+        if self.episodes == 0 {
+            return Err(OptimError::invalid("search.episodes", "must be at least 1"));
+        }
+        positive("eps", self.eps)?;
+        positive("sigma", self.sigma)?;
+        positive("step_size", self.step_size())?;
+        positive("adam_epsilon", self.adam_epsilon)?;
+        unit_interval("adam_beta1", self.adam_beta1)?;
+        unit_interval("adam_beta2", self.adam_beta2)?;
+        if let Some(p) = self.perturbations {
+            if p == 0 {
+                return Err(OptimError::invalid(
+                    "search.perturbations",
+                    "must be at least 1",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// [`validate`](Self::validate), plus the checks that need the parameter count
+    /// (regression needs `perturbations >= dim`).
+    pub fn validate_for(&self, dim: usize) -> Result<(), OptimError> {
+        self.validate()?;
+        self.estimator_settings(dim).validate(dim)
+    }
+}

@@ -1,0 +1,56 @@
+//! The crate's error type.
+
+/// What can go wrong before or during a search. Every variant names what it is about, so
+/// that a CLI can print it as the whole message.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OptimError {
+    /// A config value is out of range: `key` is its dotted path (`search.eps`), `expected`
+    /// what it must be (`must be > 0`).
+    #[error("{key} {expected}")]
+    Invalid {
+        /// Dotted config key.
+        key: String,
+        /// What was expected, as a sentence fragment starting with a verb.
+        expected: String,
+    },
+    /// A vector's length does not match the objective's parameter count.
+    #[error("{what} has {got} entries but the objective has {dim} parameters")]
+    Dimension {
+        /// Which vector.
+        what: String,
+        /// Its length.
+        got: usize,
+        /// The objective's parameter count.
+        dim: usize,
+    },
+    /// `lr-action` was asked of an objective that cannot explore.
+    #[error(
+        "search.method `lr-action` needs an objective that implements ExploringObjective \
+         (this task's objective does not); use another method"
+    )]
+    NotExploring,
+    /// The rayon thread pool could not be built.
+    #[error("could not start {threads} worker threads: {message}")]
+    ThreadPool {
+        /// Threads asked for.
+        threads: usize,
+        /// rayon's message.
+        message: String,
+    },
+}
+
+impl OptimError {
+    /// An [`OptimError::Invalid`] for `key`.
+    ///
+    /// ```
+    /// use kestrel_optim::OptimError;
+    /// let e = OptimError::invalid("search.eps", "must be > 0");
+    /// assert_eq!(e.to_string(), "search.eps must be > 0");
+    /// ```
+    pub fn invalid(key: impl Into<String>, expected: impl Into<String>) -> Self {
+        OptimError::Invalid {
+            key: key.into(),
+            expected: expected.into(),
+        }
+    }
+}
