@@ -32,9 +32,9 @@ impl NoisyQuadratic {
     fn value(&self, x: &[f64], seed: u64) -> f64 {
         let mut rng = ScenarioRng::new(seed);
         let mut u = 0.0;
-        for j in 0..x.len() {
+        for ((xj, w), opt) in x.iter().zip(&self.weights).zip(&self.optimum) {
             let d = rng.normal();
-            u -= self.weights[j] * (x[j] - self.optimum[j] - self.noise * d).powi(2);
+            u -= w * (xj - opt - self.noise * d).powi(2);
         }
         u + self.noise * rng.normal()
     }
@@ -150,6 +150,8 @@ impl Sub for Dual {
 
 impl Mul for Dual {
     type Output = Dual;
+    // The product rule: (a + a' e)(b + b' e) = ab + (a' b + a b') e.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, o: Dual) -> Dual {
         Dual {
             v: self.v * o.v,
@@ -277,8 +279,8 @@ impl LinearQuadratic {
         for &seed in seeds {
             let th = std::array::from_fn(|j| Dual::variable(theta[j], j));
             let r = Self::episode(th, seed, |_, _| 0.0);
-            for j in 0..3 {
-                g[j] += r.d[j] / seeds.len() as f64;
+            for (gj, dj) in g.iter_mut().zip(r.d) {
+                *gj += dj / seeds.len() as f64;
             }
         }
         g

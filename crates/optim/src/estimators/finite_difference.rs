@@ -88,9 +88,9 @@ pub fn regression<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
     let mut design = vec![0.0; m * n];
     let mut delta = vec![0.0; n];
     for i in 0..m {
-        for j in 0..n {
+        for (d, s) in delta.iter_mut().zip(ctx.space.scale()) {
             let z: f64 = StandardNormal.sample(&mut rng);
-            delta[j] = ctx.settings.eps * ctx.space.scale()[j] * z;
+            *d = ctx.settings.eps * s * z;
         }
         ctx.push_perturbed(&mut points, &delta, &mut design[i * n..(i + 1) * n]);
     }
