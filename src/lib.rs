@@ -12,6 +12,8 @@ pub use kestrel_optim as optim;
 pub use kestrel_policies as policies;
 pub use kestrel_sim as sim;
 
+pub mod cli;
+pub mod commands;
 pub mod config;
 pub mod error;
 pub mod run_dir;

@@ -14,6 +14,8 @@ pub struct HoverEnvConfig {
     pub substeps: u32,
     /// Control steps per episode (60 s by default; the published episode is 6000 steps).
     pub episode_steps: u32,
+    /// How rapier advances the body each substep.
+    pub integrator: Integrator,
     /// Hover target in world NED coordinates, metres.
     pub target_m: [f64; 3],
     /// Where each episode starts, relative to the target, world NED, metres.
@@ -36,6 +38,7 @@ impl Default for HoverEnvConfig {
             control_period_s: 0.1,
             substeps: 10,
             episode_steps: 600,
+            integrator: Integrator::Direct,
             target_m: [0.0; 3],
             start_offset_m: [0.0; 3],
             start_rpy_deg: [0.0; 3],
@@ -76,6 +79,18 @@ impl HoverEnvConfig {
         self.wind.validate().map_err(|e| e.within("wind"))?;
         self.crash.validate().map_err(|e| e.within("crash"))
     }
+}
+
+/// How the helicopter's rigid body is advanced each physics substep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// rapier's own public integration functions on the one free body (forces, gyroscopic
+    /// term, velocity integration), without the constraint solver's fixed costs. Exact for
+    /// a body that touches nothing, which a hovering helicopter never does.
+    Direct,
+    /// rapier's full `PhysicsPipeline::step`: broad phase, solver, CCD.
+    Pipeline,
 }
 
 /// The published XCell Tempest hover model: body-frame accelerations per unit mass.

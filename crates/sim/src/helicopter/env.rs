@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 use super::body::HelicopterBody;
-use super::config::HoverEnvConfig;
+use super::config::{HoverEnvConfig, Integrator};
 use super::disturbance::{Gusts, Wind};
 use super::flight::{FlightState, HoverObservation};
 use crate::config_error::InvalidValue;
@@ -90,6 +90,12 @@ impl HoverEnv {
                 .build();
             world.insert_collider(collider, Some(handle));
         }
+        // The pipeline would compute the mass properties on its first step; the direct
+        // integrator never runs it, so compute them now.
+        let PhysicsWorld {
+            bodies, colliders, ..
+        } = &mut world;
+        bodies[handle].recompute_mass_properties_from_colliders(colliders);
         let crash_penalty_per_step = config.crash.penalty_per_step();
         let mut env = Self {
             config,
@@ -188,13 +194,44 @@ impl HoverEnv {
         // force = m * (linear terms), torque = I * (angular terms), both rotated to world.
         let force = state.attitude * (Vector3::from(linear) * self.mass_kg);
         let torque = state.attitude * (self.inertia_kg_m2 * Vector3::from(angular));
+        let force = Vector::new(force.x as f32, force.y as f32, force.z as f32);
+        let torque = Vector::new(torque.x as f32, torque.y as f32, torque.z as f32);
+        match self.config.integrator {
+            Integrator::Pipeline => {
+                let body = &mut self.world.bodies[self.handle];
+                // rapier keeps user forces until reset: replace, never accumulate.
+                body.reset_forces(false);
+                body.reset_torques(false);
+                body.add_force(force, false);
+                body.add_torque(torque, false);
+                self.world.step();
+            }
+            Integrator::Direct => self.integrate_directly(force, torque),
+        }
+    }
+
+    /// One substep through rapier's public integration functions, in the pipeline's order:
+    /// forces (with gravity) into velocities, the gyroscopic correction of the angular
+    /// velocity, then the pose from the new velocities (semi-implicit Euler).
+    fn integrate_directly(&mut self, force: Vector, torque: Vector) {
+        let dt = self.world.integration_parameters.dt;
+        let gravity = self.world.gravity;
         let body = &mut self.world.bodies[self.handle];
-        // rapier keeps user forces until reset: replace, never accumulate.
-        body.reset_forces(false);
-        body.reset_torques(false);
-        body.add_force(Vector::new(force.x as f32, force.y as f32, force.z as f32), false);
-        body.add_torque(Vector::new(torque.x as f32, torque.y as f32, torque.z as f32), false);
-        self.world.step();
+        let mprops = body.mass_properties();
+        let mut forces = RigidBodyForces {
+            user_force: force,
+            user_torque: torque,
+            ..RigidBodyForces::default()
+        };
+        forces.compute_effective_force_and_torque(gravity, mprops.effective_mass());
+        let vels = forces.integrate(dt, body.vels(), mprops);
+        body.set_vels(vels, false);
+        let vels = RigidBodyVelocity::new(vels.linvel, body.angvel_with_gyroscopic_forces(dt));
+        let mut pose = vels.integrate(dt, body.position(), &body.local_center_of_mass());
+        // Without renormalising, the quaternion drifts and the gyroscopic term goes wrong.
+        pose.rotation = pose.rotation.normalize();
+        body.set_vels(vels, false);
+        body.set_position(pose, false);
     }
 }
 

@@ -1,0 +1,71 @@
+//! The command line: raw arguments parsed by clap into one struct per command.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::config::Override;
+
+/// Policy search on rigid-body robot simulation.
+#[derive(Debug, Parser)]
+#[command(name = "kestrel", version, about, long_about = None)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// kestrel's commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Tune the helicopter hover controller.
+    Hover(SearchArgs),
+    /// Score saved parameters on held-out scenarios.
+    Eval(EvalArgs),
+}
+
+/// Arguments of a search command (`hover`, `gait`).
+#[derive(Debug, Args)]
+pub struct SearchArgs {
+    /// The task config (TOML).
+    #[arg(long, value_name = "FILE")]
+    pub config: PathBuf,
+    /// Run directory to write (default: runs/<task>-<UTC time>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Override a config key by its dotted path; VALUE is parsed as TOML.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<Override>,
+    /// Worker threads for rollouts (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Overwrite a completed run in --out.
+    #[arg(long)]
+    pub force: bool,
+    /// Print nothing but errors.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Arguments of `kestrel eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The task config the parameters were tuned with.
+    #[arg(long, value_name = "FILE")]
+    pub config: PathBuf,
+    /// A params.toml written by a run.
+    #[arg(long, value_name = "FILE")]
+    pub params: PathBuf,
+    /// Held-out episodes (default: the config's eval.episodes).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub episodes: Option<u32>,
+    /// Override a config key by its dotted path; VALUE is parsed as TOML.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<Override>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,20 @@
+//! One module per command; each turns validated arguments into a result.
+
+pub mod eval;
+pub mod hover;
+pub mod search;
+
+use std::sync::Arc;
+
+/// A rayon pool of `threads` workers (all cores when `None`).
+pub fn thread_pool(threads: Option<u16>) -> anyhow::Result<Arc<rayon::ThreadPool>> {
+    let n = threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        usize::from,
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| anyhow::anyhow!("cannot start {n} worker threads: {e}"))?;
+    Ok(Arc::new(pool))
+}
