@@ -12,6 +12,9 @@ use std::time::Instant;
 /// serialisable) and [`Search::resume`] it to continue exactly where it was. Together with
 /// the config and the parameter space it determines the rest of the run, because every seed
 /// is derived from (master seed, iteration) and nothing else.
+///
+/// Store it in a format that round-trips `f64` exactly (TOML; JSON through `serde_json`
+/// with its `float_roundtrip` feature): a checkpoint one bit off resumes a different run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SearchState {
     /// Current parameters.
