@@ -214,6 +214,28 @@ pub fn geometric_range(min: usize, max: usize, count: usize) -> Vec<usize> {
     out
 }
 
+/// Scenarios per point and perturbations for a budget of `budget` rollouts per estimate.
+///
+/// The perturbation count stays at its default and the scenarios grow with the budget,
+/// except for lr-parameter: its error has a part from the random directions, which only
+/// more pairs reduce, and a part from the scenarios, which only more scenarios reduce, so
+/// both grow as `sqrt(budget / 2)`. A configured `perturbations` is kept fixed.
+pub fn layout(
+    method: Method,
+    dim: usize,
+    budget: usize,
+    perturbations: Option<usize>,
+) -> (usize, usize) {
+    let perturbations = match (method, perturbations) {
+        (_, Some(p)) => p,
+        (Method::LrParameter, None) => ((budget as f64 / 2.0).sqrt().round() as usize).max(1),
+        (_, None) => method.default_perturbations(dim),
+    };
+    let per_episode = method.rollouts_per_estimate(dim, 1, perturbations).max(1);
+    let episodes = ((budget as f64 / per_episode as f64).round() as usize).max(1);
+    (episodes, perturbations)
+}
+
 /// Least-squares line through `(x, y)`: `(slope, intercept)`.
 pub fn fit_line(x: &[f64], y: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
@@ -336,23 +358,20 @@ pub fn run_study<O: Objective + ?Sized>(
     let mut rows = Vec::new();
     let mut fits = Vec::new();
     for &method in &config.estimators {
-        let perturbations = config
-            .perturbations
-            .unwrap_or_else(|| method.default_perturbations(dim));
-        let per_episode = method.rollouts_per_estimate(dim, 1, perturbations);
         let grid = match method {
             Method::LrAction => &config.action_sigmas,
             _ => &config.eps_grid,
         };
         for &seeding in &config.seedings {
-            let mut episode_counts: Vec<usize> = budgets
+            let mut layouts: Vec<(usize, usize)> = budgets
                 .iter()
-                .map(|&b| ((b as f64 / per_episode as f64).round() as usize).max(1))
+                .map(|&b| layout(method, dim, b, config.perturbations))
                 .collect();
-            episode_counts.dedup();
+            layouts.dedup();
             let mut fit_x = Vec::new();
             let mut fit_y = Vec::new();
-            for &episodes in &episode_counts {
+            for &(episodes, perturbations) in &layouts {
+                let n = method.rollouts_per_estimate(dim, episodes, perturbations);
                 let mut best: Option<StudyRow> = None;
                 for &eps in grid {
                     let settings = EstimatorSettings {
@@ -381,7 +400,7 @@ pub fn run_study<O: Objective + ?Sized>(
                     let row = StudyRow {
                         estimator: method,
                         seeding,
-                        n: episodes * per_episode,
+                        n,
                         episodes,
                         eps,
                         rmse: (sq / config.repetitions as f64).sqrt(),
