@@ -1,5 +1,8 @@
 //! Every estimator checked against gradients known in closed form.
 
+// Coordinate-by-coordinate checks read clearest indexed by the coordinate.
+#![allow(clippy::needless_range_loop)]
+
 use kestrel_optim::prelude::*;
 use kestrel_optim::study::reference_gradient;
 use kestrel_optim::testing::{LinearQuadratic, NoisyQuadratic};
@@ -231,7 +234,7 @@ fn regression_agrees_with_central() {
     let space = ParamSpace::new(vec![1.0, 0.5, 2.0]).unwrap();
     let eval = evaluator();
     let seeds = SeedStreams::new(21);
-    let mut get = |method| {
+    let get = |method| {
         let settings = EstimatorSettings {
             perturbations: 12,
             ..EstimatorSettings::new(method, Seeding::Common, 20, 0.001, 0.1, 3)

@@ -1,5 +1,8 @@
 //! The gradient study reproduces the lecture's rates on the linear-quadratic system.
 
+// Coordinate-by-coordinate checks read clearest indexed by the coordinate.
+#![allow(clippy::needless_range_loop)]
+
 use kestrel_optim::prelude::*;
 use kestrel_optim::study::{StudyConfig, StudyReport, StudyRow, run_study};
 use kestrel_optim::testing::LinearQuadratic;
