@@ -77,3 +77,42 @@ pub fn cosine(a: &[f64], b: &[f64]) -> f64 {
     }
     a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() / (na * nb)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ScenarioRng;
+
+    #[test]
+    fn least_squares_recovers_exact_solutions_of_random_overdetermined_systems() {
+        let mut rng = ScenarioRng::new(1);
+        for (m, n) in [(1, 1), (3, 3), (7, 3), (30, 12)] {
+            let a: Vec<f64> = (0..m * n).map(|_| rng.normal()).collect();
+            let x: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+            let b: Vec<f64> = (0..m)
+                .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+                .collect();
+            let got = least_squares(&a, m, n, &b);
+            for j in 0..n {
+                assert!((got[j] - x[j]).abs() < 1e-9, "{m}x{n}: {got:?} vs {x:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn least_squares_minimises_the_residual_and_tolerates_rank_deficiency() {
+        // Fit a constant to 1, 2, 3, 6: the mean.
+        let x = least_squares(&[1.0; 4], 4, 1, &[1.0, 2.0, 3.0, 6.0]);
+        assert!((x[0] - 3.0).abs() < 1e-12);
+        // A column of zeros: that unknown is undetermined and left at 0.
+        let x = least_squares(&[1.0, 0.0, 2.0, 0.0], 2, 2, &[1.0, 2.0]);
+        assert!((x[0] - 1.0).abs() < 1e-12 && x[1] == 0.0);
+    }
+
+    #[test]
+    fn cosine_of_parallel_opposite_and_zero_vectors() {
+        assert!((cosine(&[1.0, 2.0], &[2.0, 4.0]) - 1.0).abs() < 1e-15);
+        assert!((cosine(&[1.0, 2.0], &[-1.0, -2.0]) + 1.0).abs() < 1e-15);
+        assert_eq!(cosine(&[0.0, 0.0], &[1.0, 0.0]), 0.0);
+    }
+}

@@ -85,6 +85,22 @@ pub trait Objective: Sync {
     }
 }
 
+/// A reference to an objective is an objective (so `&dyn Objective` and borrowed tasks can be
+/// searched directly).
+impl<T: Objective + ?Sized> Objective for &T {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+
+    fn rollout(&self, params: &[f64], scenario_seed: u64) -> Rollout {
+        (**self).rollout(params, scenario_seed)
+    }
+
+    fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
+        (**self).as_exploring()
+    }
+}
+
 /// An objective whose policy can explore with Gaussian noise on its actions, for the
 /// action-space likelihood-ratio estimator (REINFORCE).
 ///

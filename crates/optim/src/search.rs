@@ -40,7 +40,8 @@ pub struct IterationRecord {
     pub step_norm: f64,
     /// Rollouts run so far in the whole run.
     pub rollouts: u64,
-    /// Seconds since this `Search` value was created (or resumed).
+    /// Seconds since this `Search` value was created or resumed, plus any
+    /// [`Search::with_seconds_offset`].
     pub seconds: f64,
     /// Rollouts of this iteration that the task ended early (crash, fall).
     pub terminated: u64,
@@ -92,6 +93,7 @@ pub struct Search {
     estimator: Estimator,
     history: Vec<IterationRecord>,
     started: Instant,
+    seconds_offset: f64,
 }
 
 impl Search {
@@ -128,7 +130,16 @@ impl Search {
             state,
             history: Vec::new(),
             started: Instant::now(),
+            seconds_offset: 0.0,
         })
+    }
+
+    /// Count history `seconds` from `seconds` instead of 0: a resumed run passes the time
+    /// its checkpoint had recorded, so that its history continues the original's clock.
+    /// (Time is kept out of [`SearchState`] so that a resumed state is byte-identical.)
+    pub fn with_seconds_offset(mut self, seconds: f64) -> Self {
+        self.seconds_offset = seconds;
+        self
     }
 
     /// The state, for checkpoints.
@@ -206,7 +217,7 @@ impl Search {
             gradient_norm: crate::linalg::norm(&scaled),
             step_norm: step_norm2.sqrt(),
             rollouts: self.state.counts.rollouts,
-            seconds: self.started.elapsed().as_secs_f64(),
+            seconds: self.seconds_offset + self.started.elapsed().as_secs_f64(),
             terminated: estimate.counts.terminated,
             diverged: estimate.counts.diverged,
         };

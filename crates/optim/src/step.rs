@@ -114,3 +114,62 @@ pub fn scaled_step(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_step_is_proportional_to_the_gradient() {
+        let mut adam = AdamState::default();
+        let dx = scaled_step(
+            StepRule::Fixed,
+            0.5,
+            &AdamParams::default(),
+            &mut adam,
+            &[2.0, -4.0],
+        );
+        assert_eq!(dx, vec![1.0, -2.0]);
+        assert_eq!(adam, AdamState::default());
+    }
+
+    #[test]
+    fn normalised_step_of_a_zero_or_nan_gradient_is_zero() {
+        let mut adam = AdamState::default();
+        let p = AdamParams::default();
+        assert_eq!(
+            scaled_step(StepRule::Normalised, 1.0, &p, &mut adam, &[0.0, 0.0]),
+            vec![0.0, 0.0]
+        );
+        assert_eq!(
+            scaled_step(StepRule::Normalised, 1.0, &p, &mut adam, &[f64::NAN, 1.0]),
+            vec![0.0, 0.0]
+        );
+    }
+
+    #[test]
+    fn adams_first_step_is_the_step_size_times_the_gradients_sign() {
+        let mut adam = AdamState::default();
+        let dx = scaled_step(
+            StepRule::Adam,
+            0.1,
+            &AdamParams::default(),
+            &mut adam,
+            &[3.0, -0.01],
+        );
+        assert!(
+            (dx[0] - 0.1).abs() < 1e-6 && (dx[1] + 0.1).abs() < 1e-4,
+            "{dx:?}"
+        );
+        assert_eq!(adam.t, 1);
+        // Moments carry over: a reversed gradient first slows the step down.
+        let dx = scaled_step(
+            StepRule::Adam,
+            0.1,
+            &AdamParams::default(),
+            &mut adam,
+            &[-3.0, 0.01],
+        );
+        assert!(dx[0].abs() < 0.1);
+    }
+}

@@ -72,6 +72,36 @@ impl Default for StudyConfig {
 }
 
 impl StudyConfig {
+    /// Rollouts the study will run for an objective of `dim` parameters, reference
+    /// included: size a study before starting it.
+    ///
+    /// ```
+    /// use kestrel_optim::study::StudyConfig;
+    /// let config = StudyConfig::default();
+    /// assert!(config.planned_rollouts(12) > config.reference_episodes * 24);
+    /// ```
+    pub fn planned_rollouts(&self, dim: usize) -> usize {
+        let budgets = geometric_range(self.min_rollouts, self.max_rollouts, self.budgets);
+        let mut total = 2 * dim * self.reference_episodes;
+        for &method in &self.estimators {
+            let grid = match method {
+                Method::LrAction => self.action_sigmas.len(),
+                _ => self.eps_grid.len(),
+            };
+            let mut layouts: Vec<(usize, usize)> = budgets
+                .iter()
+                .map(|&b| layout(method, dim, b, self.perturbations))
+                .collect();
+            layouts.dedup();
+            let per_seeding: usize = layouts
+                .iter()
+                .map(|&(k, p)| method.rollouts_per_estimate(dim, k, p))
+                .sum();
+            total += per_seeding * grid * self.repetitions * self.seedings.len();
+        }
+        total
+    }
+
     /// Check the values; errors name the key under `gradient.`.
     pub fn validate(&self) -> Result<(), OptimError> {
         let key = |k: &str| format!("gradient.{k}");
@@ -339,6 +369,23 @@ pub fn run_study<O: Objective + ?Sized>(
     theta: &[f64],
     config: &StudyConfig,
 ) -> Result<StudyReport, OptimError> {
+    run_study_with_progress(eval, objective, space, theta, config, |_| {})
+}
+
+/// [`run_study`], calling `progress` with each row as it is finished (a long study on a
+/// real task takes minutes; the CLI shows them).
+pub fn run_study_with_progress<O, F>(
+    eval: &Evaluator,
+    objective: &O,
+    space: &ParamSpace,
+    theta: &[f64],
+    config: &StudyConfig,
+    mut progress: F,
+) -> Result<StudyReport, OptimError>
+where
+    O: Objective + ?Sized,
+    F: FnMut(&StudyRow),
+{
     config.validate()?;
     let dim = space.dim();
     if config.estimators.contains(&Method::LrAction) && objective.as_exploring().is_none() {
@@ -415,6 +462,7 @@ pub fn run_study<O: Objective + ?Sized>(
                     fit_x.push((best.n as f64).ln());
                     fit_y.push(best.rmse.ln());
                 }
+                progress(&best);
                 rows.push(best);
             }
             if fit_x.len() >= 2 {

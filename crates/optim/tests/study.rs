@@ -4,8 +4,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use kestrel_optim::prelude::*;
-use kestrel_optim::study::{StudyConfig, StudyReport, StudyRow, run_study};
+use kestrel_optim::study::{
+    StudyConfig, StudyReport, StudyRow, run_study, run_study_with_progress,
+};
 use kestrel_optim::testing::LinearQuadratic;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 fn slope(report: &StudyReport, method: Method, seeding: Seeding) -> f64 {
     report
@@ -103,4 +106,69 @@ fn study_reproduces_the_lectures_rates_on_the_lq_system() {
     assert_eq!(json["rows"][0]["estimator"], "forward");
     assert!(json["rows"][0]["cosine"].is_number());
     assert!(json["fits"][0]["slope"].is_number());
+}
+
+/// Counts its rollouts (explorations included).
+struct Counting(AtomicU64);
+
+impl Objective for Counting {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rollout(&self, params: &[f64], seed: u64) -> Rollout {
+        self.0.fetch_add(1, Ordering::Relaxed);
+        LinearQuadratic.rollout(params, seed)
+    }
+    fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
+        Some(self)
+    }
+}
+
+impl ExploringObjective for Counting {
+    fn explore(&self, p: &[f64], s: u64, e: u64, sigma: f64, out: &mut ExploredRollout) {
+        self.0.fetch_add(1, Ordering::Relaxed);
+        LinearQuadratic.explore(p, s, e, sigma, out)
+    }
+}
+
+#[test]
+fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
+    let objective = Counting(AtomicU64::new(0));
+    let config = StudyConfig {
+        min_rollouts: 10,
+        max_rollouts: 200,
+        budgets: 4,
+        repetitions: 2,
+        eps_grid: vec![0.01, 0.1],
+        reference_episodes: 50,
+        ..StudyConfig::default()
+    };
+    let eval = Evaluator::new(2).unwrap();
+    let mut seen = 0;
+    let report = run_study_with_progress(
+        &eval,
+        &objective,
+        &ParamSpace::unit(3),
+        &[0.5, 0.5, 0.0],
+        &config,
+        |_| seen += 1,
+    )
+    .unwrap();
+    assert_eq!(seen, report.rows.len());
+    assert_eq!(
+        objective.0.load(Ordering::Relaxed) as usize,
+        config.planned_rollouts(3)
+    );
+    assert_eq!(report.reference.rollouts, 2 * 3 * 50);
+
+    let bad = StudyConfig {
+        estimators: vec![Method::KohlStone],
+        ..StudyConfig::default()
+    };
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("gradient.estimators")
+    );
 }
