@@ -16,6 +16,19 @@
 //! - [`study`] measures each estimator's error against the number of rollouts.
 //! - [`testing`] has objectives with gradients known in closed form.
 //!
+//! # Writing an objective
+//! - Make `rollout` a pure function of `(params, scenario_seed)`: draw every random number
+//!   from a generator seeded by the scenario seed (for example [`ScenarioRng`]), keep no
+//!   state between calls, and do not read the clock. Determinism across thread counts and
+//!   exact checkpoint/resume both rest on this.
+//! - Score every rollout, failures included: a crash or fall ends the episode with the
+//!   task's penalty ([`RolloutStatus::Terminated`]); a simulation that produced NaN returns
+//!   the failure penalty, finite, with [`RolloutStatus::Diverged`]. The search counts both.
+//! - Supply a [`ParamSpace`] whose scales are the parameters' natural sizes: `eps`,
+//!   `sigma` (of `lr-parameter`) and step sizes are in those units.
+//! - For `lr-action`, implement [`ExploringObjective`] and return `Some(self)` from
+//!   [`Objective::as_exploring`].
+//!
 //! ```
 //! use kestrel_optim::prelude::*;
 //!
