@@ -72,6 +72,36 @@ impl Default for StudyConfig {
 }
 
 impl StudyConfig {
+    /// Rollouts the study will run for an objective of `dim` parameters, reference
+    /// included: size a study before starting it.
+    ///
+    /// ```
+    /// use kestrel_optim::study::StudyConfig;
+    /// let config = StudyConfig::default();
+    /// assert!(config.planned_rollouts(12) > config.reference_episodes * 24);
+    /// ```
+    pub fn planned_rollouts(&self, dim: usize) -> usize {
+        let budgets = geometric_range(self.min_rollouts, self.max_rollouts, self.budgets);
+        let mut total = 2 * dim * self.reference_episodes;
+        for &method in &self.estimators {
+            let grid = match method {
+                Method::LrAction => self.action_sigmas.len(),
+                _ => self.eps_grid.len(),
+            };
+            let mut layouts: Vec<(usize, usize)> = budgets
+                .iter()
+                .map(|&b| layout(method, dim, b, self.perturbations))
+                .collect();
+            layouts.dedup();
+            let per_seeding: usize = layouts
+                .iter()
+                .map(|&(k, p)| method.rollouts_per_estimate(dim, k, p))
+                .sum();
+            total += per_seeding * grid * self.repetitions * self.seedings.len();
+        }
+        total
+    }
+
     /// Check the values; errors name the key under `gradient.`.
     pub fn validate(&self) -> Result<(), OptimError> {
         let key = |k: &str| format!("gradient.{k}");
@@ -214,6 +244,28 @@ pub fn geometric_range(min: usize, max: usize, count: usize) -> Vec<usize> {
     out
 }
 
+/// Scenarios per point and perturbations for a budget of `budget` rollouts per estimate.
+///
+/// The perturbation count stays at its default and the scenarios grow with the budget,
+/// except for lr-parameter: its error has a part from the random directions, which only
+/// more pairs reduce, and a part from the scenarios, which only more scenarios reduce, so
+/// both grow as `sqrt(budget / 2)`. A configured `perturbations` is kept fixed.
+pub fn layout(
+    method: Method,
+    dim: usize,
+    budget: usize,
+    perturbations: Option<usize>,
+) -> (usize, usize) {
+    let perturbations = match (method, perturbations) {
+        (_, Some(p)) => p,
+        (Method::LrParameter, None) => ((budget as f64 / 2.0).sqrt().round() as usize).max(1),
+        (_, None) => method.default_perturbations(dim),
+    };
+    let per_episode = method.rollouts_per_estimate(dim, 1, perturbations).max(1);
+    let episodes = ((budget as f64 / per_episode as f64).round() as usize).max(1);
+    (episodes, perturbations)
+}
+
 /// Least-squares line through `(x, y)`: `(slope, intercept)`.
 pub fn fit_line(x: &[f64], y: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
@@ -317,6 +369,23 @@ pub fn run_study<O: Objective + ?Sized>(
     theta: &[f64],
     config: &StudyConfig,
 ) -> Result<StudyReport, OptimError> {
+    run_study_with_progress(eval, objective, space, theta, config, |_| {})
+}
+
+/// [`run_study`], calling `progress` with each row as it is finished (a long study on a
+/// real task takes minutes; the CLI shows them).
+pub fn run_study_with_progress<O, F>(
+    eval: &Evaluator,
+    objective: &O,
+    space: &ParamSpace,
+    theta: &[f64],
+    config: &StudyConfig,
+    mut progress: F,
+) -> Result<StudyReport, OptimError>
+where
+    O: Objective + ?Sized,
+    F: FnMut(&StudyRow),
+{
     config.validate()?;
     let dim = space.dim();
     if config.estimators.contains(&Method::LrAction) && objective.as_exploring().is_none() {
@@ -336,23 +405,20 @@ pub fn run_study<O: Objective + ?Sized>(
     let mut rows = Vec::new();
     let mut fits = Vec::new();
     for &method in &config.estimators {
-        let perturbations = config
-            .perturbations
-            .unwrap_or_else(|| method.default_perturbations(dim));
-        let per_episode = method.rollouts_per_estimate(dim, 1, perturbations);
         let grid = match method {
             Method::LrAction => &config.action_sigmas,
             _ => &config.eps_grid,
         };
         for &seeding in &config.seedings {
-            let mut episode_counts: Vec<usize> = budgets
+            let mut layouts: Vec<(usize, usize)> = budgets
                 .iter()
-                .map(|&b| ((b as f64 / per_episode as f64).round() as usize).max(1))
+                .map(|&b| layout(method, dim, b, config.perturbations))
                 .collect();
-            episode_counts.dedup();
+            layouts.dedup();
             let mut fit_x = Vec::new();
             let mut fit_y = Vec::new();
-            for &episodes in &episode_counts {
+            for &(episodes, perturbations) in &layouts {
+                let n = method.rollouts_per_estimate(dim, episodes, perturbations);
                 let mut best: Option<StudyRow> = None;
                 for &eps in grid {
                     let settings = EstimatorSettings {
@@ -381,7 +447,7 @@ pub fn run_study<O: Objective + ?Sized>(
                     let row = StudyRow {
                         estimator: method,
                         seeding,
-                        n: episodes * per_episode,
+                        n,
                         episodes,
                         eps,
                         rmse: (sq / config.repetitions as f64).sqrt(),
@@ -396,6 +462,7 @@ pub fn run_study<O: Objective + ?Sized>(
                     fit_x.push((best.n as f64).ln());
                     fit_y.push(best.rmse.ln());
                 }
+                progress(&best);
                 rows.push(best);
             }
             if fit_x.len() >= 2 {
