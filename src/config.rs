@@ -139,9 +139,8 @@ fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, InputE
         }
         None => file.to_string(),
     };
-    let deserializer = toml::de::Deserializer::parse(text).map_err(|e| {
-        InputError::new(format!("{}: invalid TOML: {}", located(&e), e.message()))
-    })?;
+    let deserializer = toml::de::Deserializer::parse(text)
+        .map_err(|e| InputError::new(format!("{}: invalid TOML: {}", located(&e), e.message())))?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
         let inner = e.into_inner();

@@ -56,7 +56,10 @@ pub fn prepare(dir: &Path, force: bool) -> Result<(), InputError> {
         )));
     }
     std::fs::create_dir_all(dir).map_err(|e| {
-        InputError::new(format!("{}: cannot create run directory: {e}", dir.display()))
+        InputError::new(format!(
+            "{}: cannot create run directory: {e}",
+            dir.display()
+        ))
     })
 }
 
@@ -87,7 +90,8 @@ pub fn rows_csv<T: Serialize>(rows: &[T]) -> std::io::Result<Vec<u8>> {
     for row in rows {
         w.serialize(row).map_err(std::io::Error::other)?;
     }
-    w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))
+    w.into_inner()
+        .map_err(|e| std::io::Error::other(e.to_string()))
 }
 
 /// params.toml's text: the task and its named parameters.
@@ -110,9 +114,9 @@ pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, 
     let file = path.display();
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError::new(format!("{file}: cannot read parameters: {e}")))?;
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| InputError::new(format!("{file}: invalid TOML: {}", e.message())))?;
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        InputError::new(format!("{file}: invalid TOML: {}", e.message()))
+    })?;
     match table.get("task").and_then(|t| t.as_str()) {
         Some(t) if t == task => {}
         other => {
@@ -121,9 +125,10 @@ pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, 
             )));
         }
     }
-    let params = table.get("params").and_then(|p| p.as_table()).ok_or_else(|| {
-        InputError::new(format!("{file}: missing table [params]"))
-    })?;
+    let params = table
+        .get("params")
+        .and_then(|p| p.as_table())
+        .ok_or_else(|| InputError::new(format!("{file}: missing table [params]")))?;
     if let Some(unknown) = params.keys().find(|k| !names.contains(&k.as_str())) {
         return Err(InputError::new(format!(
             "{file}: key `params.{unknown}` is not a {task} parameter (expected {names:?})"
@@ -132,9 +137,9 @@ pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, 
     names
         .iter()
         .map(|name| {
-            let value = params.get(*name).ok_or_else(|| {
-                InputError::new(format!("{file}: missing key `params.{name}`"))
-            })?;
+            let value = params
+                .get(*name)
+                .ok_or_else(|| InputError::new(format!("{file}: missing key `params.{name}`")))?;
             let v = value
                 .as_float()
                 .or_else(|| value.as_integer().map(|i| i as f64))
@@ -165,7 +170,10 @@ pub fn curve_svg(
             .iter()
             .map(|r| (r.rollouts as f64, r.objective))
             .collect();
-        let all_y = points.iter().map(|p| p.1).chain(held_out.iter().map(|h| h.1));
+        let all_y = points
+            .iter()
+            .map(|p| p.1)
+            .chain(held_out.iter().map(|h| h.1));
         let (lo, hi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
             (lo.min(y), hi.max(y))
         });

@@ -113,7 +113,9 @@ fn direct_integration_tracks_the_full_pipeline_in_gusts() {
         .zip(&pipeline)
         .map(|(a, b)| (a - b).norm())
         .fold(0.0, f64::max);
-    eprintln!("direct vs pipeline: worst {worst:.2e} m, returns {direct_return} vs {pipeline_return}");
+    eprintln!(
+        "direct vs pipeline: worst {worst:.2e} m, returns {direct_return} vs {pipeline_return}"
+    );
     assert!(worst < 0.01, "{worst}");
     assert!((direct_return / pipeline_return - 1.0).abs() < 0.01);
 }

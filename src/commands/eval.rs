@@ -28,9 +28,7 @@ fn eval_hover(args: &EvalArgs) -> anyhow::Result<()> {
     let config: HoverRunConfig = config::load(&args.config, &args.overrides)?;
     let task = config.task_instance()?;
     let params = run_dir::read_params(&args.params, "hover", &HOVER_PARAM_NAMES)?;
-    let episodes = args
-        .episodes
-        .map_or(config.eval.episodes, |n| n as usize);
+    let episodes = args.episodes.map_or(config.eval.episodes, |n| n as usize);
     let seeds = SeedStreams::new(config.search.seed).held_out_seeds(episodes);
     let pool = thread_pool(args.threads)?;
     let s = score(&task, &params, &seeds, &pool);

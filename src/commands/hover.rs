@@ -39,7 +39,10 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let config: HoverRunConfig = config::load(&args.config, &args.overrides)?;
     let task = config.task_instance()?;
-    let dir = args.out.clone().unwrap_or_else(|| run_dir::default_dir("hover"));
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| run_dir::default_dir("hover"));
     run_dir::prepare(&dir, args.force)?;
     let pool = thread_pool(args.threads)?;
     let evaluator = Evaluator::from_pool(pool.clone());
@@ -78,15 +81,12 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
     let final_objective = evaluator
         .evaluate(&task, &outcome.theta, next.seeds_for(0))
         .mean_return;
-    let initial_objective = outcome
-        .history
-        .first()
-        .map_or(f64::NAN, |r| r.objective);
+    let initial_objective = outcome.history.first().map_or(f64::NAN, |r| r.objective);
 
     let mut trajectory = Vec::new();
     task.episode(&outcome.theta, seeds[0], Some(&mut trajectory));
 
-    let counts = outcome.search.state().counts.clone();
+    let counts = outcome.search.state().counts;
     let eval = HoverEvalBlock {
         objective: after.objective,
         initial_objective: before.objective,

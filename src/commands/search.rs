@@ -35,8 +35,8 @@ pub fn run_search<O: Objective>(
     quiet: bool,
 ) -> anyhow::Result<SearchOutcome> {
     let started = Instant::now();
-    let mut search = Search::new(config.clone(), space, initial)
-        .map_err(|e| InputError::new(e.to_string()))?;
+    let mut search =
+        Search::new(config.clone(), space, initial).map_err(|e| InputError::new(e.to_string()))?;
     let total = config.iterations;
     let mut history: Vec<IterationRecord> = Vec::new();
     let mut write_error = None;
@@ -62,7 +62,10 @@ pub fn run_search<O: Objective>(
         Control::Continue
     })?;
     if let Some(e) = write_error {
-        anyhow::bail!("{}: cannot write: {e}", dir.join(run_dir::HISTORY).display());
+        anyhow::bail!(
+            "{}: cannot write: {e}",
+            dir.join(run_dir::HISTORY).display()
+        );
     }
     Ok(SearchOutcome {
         theta: search.state().theta.clone(),

@@ -325,21 +325,38 @@ pub struct HoverScore {
 }
 
 /// Scores `params` on `seeds`, in parallel on `pool`, reduced in seed order.
-pub fn score(task: &HoverTask, params: &[f64], seeds: &[u64], pool: &rayon::ThreadPool) -> HoverScore {
+pub fn score(
+    task: &HoverTask,
+    params: &[f64],
+    seeds: &[u64],
+    pool: &rayon::ThreadPool,
+) -> HoverScore {
     use rayon::prelude::*;
-    let episodes: Vec<HoverEpisode> =
-        pool.install(|| seeds.par_iter().map(|&s| task.episode(params, s, None)).collect());
+    let episodes: Vec<HoverEpisode> = pool.install(|| {
+        seeds
+            .par_iter()
+            .map(|&s| task.episode(params, s, None))
+            .collect()
+    });
     let n = episodes.len().max(1) as f64;
     let steps: u32 = episodes.iter().map(|e| e.steps).sum();
     let sq: f64 = episodes.iter().map(|e| e.sum_squared_position_m2).sum();
     HoverScore {
         objective: episodes.iter().map(|e| e.episode_return).sum::<f64>() / n,
-        rms_position_m: if steps == 0 { 0.0 } else { (sq / f64::from(steps)).sqrt() },
+        rms_position_m: if steps == 0 {
+            0.0
+        } else {
+            (sq / f64::from(steps)).sqrt()
+        },
         crashes: episodes.iter().filter(|e| e.crashed).count() as u32,
     }
 }
 
 /// Parameters as a name -> value map, in parameter order.
 pub fn named_params(params: &[f64]) -> Vec<(&'static str, f64)> {
-    HOVER_PARAM_NAMES.iter().copied().zip(params.iter().copied()).collect()
+    HOVER_PARAM_NAMES
+        .iter()
+        .copied()
+        .zip(params.iter().copied())
+        .collect()
 }

@@ -138,7 +138,12 @@ impl HoverController {
         let [p, q, r] = obs.body_rate;
         let n = rotation_vector_to_level(obs.quaternion_xyz);
         let pos = |e: f64| (-e).clamp(-self.config.position_limit_m, self.config.position_limit_m);
-        let vel = |e: f64| e.clamp(-self.config.velocity_limit_m_s, self.config.velocity_limit_m_s);
+        let vel = |e: f64| {
+            e.clamp(
+                -self.config.velocity_limit_m_s,
+                self.config.velocity_limit_m_s,
+            )
+        };
         [
             pos(ez),
             w,
@@ -229,15 +234,34 @@ mod tests {
         for k in 0..200 {
             let t = f64::from(k);
             let o = HoverObservation {
-                body_velocity: [0.5 * (t * 0.3).sin(), -0.4 * (t * 0.7).cos(), 0.3 * (t * 1.1).sin()],
-                body_position_error: [2.0 * (t * 0.2).cos(), -1.5 * (t * 0.5).sin(), (t * 0.9).cos()],
-                body_rate: [0.2 * (t * 1.3).sin(), -0.1 * t.cos(), 0.05 * (t * 0.4).sin()],
-                quaternion_xyz: [0.04 * (t * 0.6).sin(), 0.03 * (t * 0.8).cos(), -0.05 * (t * 0.1).sin()],
+                body_velocity: [
+                    0.5 * (t * 0.3).sin(),
+                    -0.4 * (t * 0.7).cos(),
+                    0.3 * (t * 1.1).sin(),
+                ],
+                body_position_error: [
+                    2.0 * (t * 0.2).cos(),
+                    -1.5 * (t * 0.5).sin(),
+                    (t * 0.9).cos(),
+                ],
+                body_rate: [
+                    0.2 * (t * 1.3).sin(),
+                    -0.1 * t.cos(),
+                    0.05 * (t * 0.4).sin(),
+                ],
+                quaternion_xyz: [
+                    0.04 * (t * 0.6).sin(),
+                    0.03 * (t * 0.8).cos(),
+                    -0.05 * (t * 0.1).sin(),
+                ],
             };
             let (ours, theirs) = (c.act(&o), published_weak_baseline(&o));
             for i in 0..4 {
                 // Only the small-angle approximation n = -2 q separates the two.
-                assert!((ours[i] - theirs[i]).abs() < 1e-4, "{k} {i}: {ours:?} vs {theirs:?}");
+                assert!(
+                    (ours[i] - theirs[i]).abs() < 1e-4,
+                    "{k} {i}: {ours:?} vs {theirs:?}"
+                );
             }
         }
     }

@@ -7,6 +7,7 @@ pub mod hover;
 pub mod policy;
 
 pub use hover::{
-    HOVER_PARAM_CONTROL, HOVER_PARAM_NAMES, HOVER_PARAM_SCALE, HoverController, HoverControllerConfig, WEAK_BASELINE,
+    HOVER_PARAM_CONTROL, HOVER_PARAM_NAMES, HOVER_PARAM_SCALE, HoverController,
+    HoverControllerConfig, WEAK_BASELINE,
 };
 pub use policy::{Parameterised, Policy};

@@ -43,7 +43,10 @@ pub(crate) fn positive(key: &str, value: f64) -> Result<(), InvalidValue> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(InvalidValue::new(key, format!("a finite number > 0 (got {value})")))
+        Err(InvalidValue::new(
+            key,
+            format!("a finite number > 0 (got {value})"),
+        ))
     }
 }
 
@@ -52,7 +55,10 @@ pub(crate) fn non_negative(key: &str, value: f64) -> Result<(), InvalidValue> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(InvalidValue::new(key, format!("a finite number >= 0 (got {value})")))
+        Err(InvalidValue::new(
+            key,
+            format!("a finite number >= 0 (got {value})"),
+        ))
     }
 }
 
@@ -61,6 +67,9 @@ pub(crate) fn finite(key: &str, value: f64) -> Result<(), InvalidValue> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(InvalidValue::new(key, format!("a finite number (got {value})")))
+        Err(InvalidValue::new(
+            key,
+            format!("a finite number (got {value})"),
+        ))
     }
 }

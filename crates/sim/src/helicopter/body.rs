@@ -220,7 +220,7 @@ fn merge(robot: &urdf_rs::Robot, path: &Path) -> Result<HelicopterBody, BodyErro
         ));
     }
     let mass: f64 = parts.iter().map(|p| p.0).sum();
-    if !(mass > 0.0) {
+    if mass.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return Err(BodyError::Inertial {
             path: path.to_owned(),
             link: robot.links[0].name.clone(),

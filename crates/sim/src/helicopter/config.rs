@@ -364,8 +364,10 @@ mod tests {
         let mut c = HoverEnvConfig::default();
         c.gusts.ar_coefficient = 1.5;
         assert_eq!(c.validate().unwrap_err().key, "gusts.ar_coefficient");
-        let mut c = HoverEnvConfig::default();
-        c.substeps = 0;
+        let c = HoverEnvConfig {
+            substeps: 0,
+            ..HoverEnvConfig::default()
+        };
         assert_eq!(c.validate().unwrap_err().key, "substeps");
     }
 }

@@ -150,8 +150,12 @@ mod tests {
         assert!(with(&|s| s.velocity.y = -5.1));
         assert!(!with(&|s| s.velocity.z = 4.9));
         assert!(with(&|s| s.body_rate.z = 13.0));
-        assert!(with(&|s| s.attitude = UnitQuaternion::from_euler_angles(0.55, 0.0, 0.0)));
-        assert!(!with(&|s| s.attitude = UnitQuaternion::from_euler_angles(0.5, 0.0, 0.0)));
+        assert!(with(
+            &|s| s.attitude = UnitQuaternion::from_euler_angles(0.55, 0.0, 0.0)
+        ));
+        assert!(!with(
+            &|s| s.attitude = UnitQuaternion::from_euler_angles(0.5, 0.0, 0.0)
+        ));
         assert!(with(&|s| s.velocity.x = f64::NAN));
         // The original rule ignores altitude; kestrel checks it unless told not to.
         let original = CrashConfig {
@@ -176,6 +180,9 @@ mod tests {
         let o = s.observe();
         assert!((o.body_position_error[1] + 3.0).abs() < 1e-12, "{o:?}");
         assert!(o.body_position_error[0].abs() < 1e-12);
-        assert!((o.body_velocity[0] - 5.0).abs() < 1e-12, "east velocity is forward, clipped");
+        assert!(
+            (o.body_velocity[0] - 5.0).abs() < 1e-12,
+            "east velocity is forward, clipped"
+        );
     }
 }

@@ -7,7 +7,9 @@ mod env;
 mod flight;
 
 pub use body::{BUNDLED_URDF, BodyError, HelicopterBody};
-pub use config::{CrashConfig, GustConfig, HoverEnvConfig, Integrator, WindConfig, WindKind, XCellModel};
+pub use config::{
+    CrashConfig, GustConfig, HoverEnvConfig, Integrator, WindConfig, WindKind, XCellModel,
+};
 pub use disturbance::{Gusts, Wind};
 pub use env::{FlightStatus, HoverAction, HoverEnv};
 pub use flight::{FlightState, HoverObservation};
