@@ -22,6 +22,19 @@ pub enum Command {
     Hover(SearchArgs),
     /// Score saved parameters on held-out scenarios.
     Eval(EvalArgs),
+    /// Write a self-contained HTML page replaying a run's evaluation episode in 3D.
+    Replay(ReplayArgs),
+}
+
+/// Arguments of `kestrel replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// A run directory written by `kestrel hover` or `kestrel gait`.
+    #[arg(value_name = "RUN_DIR")]
+    pub run_dir: PathBuf,
+    /// The page to write (default: RUN_DIR/replay.html).
+    #[arg(long, value_name = "FILE.html")]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments of a search command (`hover`, `gait`).

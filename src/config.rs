@@ -94,10 +94,15 @@ pub trait RunConfig: DeserializeOwned + Serialize {
     fn validate(&self) -> Result<(), (String, String)>;
 }
 
-/// Resolves `path` (from config key `key`) against `base` unless it was overridden.
+/// Resolves `path` (from config key `key`) against `base` unless it was overridden, and
+/// makes it absolute, so a resolved config saved into a run directory still points at the
+/// same file.
 pub fn resolve(path: &mut PathBuf, key: &str, base: &Path, is_overridden: &dyn Fn(&str) -> bool) {
     if path.is_relative() && !is_overridden(key) {
         *path = base.join(&*path);
+    }
+    if let Ok(absolute) = std::path::absolute(&*path) {
+        *path = absolute;
     }
 }
 

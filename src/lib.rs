@@ -16,5 +16,6 @@ pub mod cli;
 pub mod commands;
 pub mod config;
 pub mod error;
+pub mod replay;
 pub mod run_dir;
 pub mod tasks;

@@ -12,6 +12,8 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Hover(args) => commands::hover::run(args),
         Command::Eval(args) => commands::eval::run(args),
+        Command::Replay(args) => commands::replay::run(&args.run_dir, args.out.as_deref())
+            .map(|page| println!("{}", page.display())),
     };
     match result {
         Ok(()) => ExitCode::from(exit::OK),

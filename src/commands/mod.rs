@@ -2,6 +2,7 @@
 
 pub mod eval;
 pub mod hover;
+pub mod replay;
 pub mod search;
 
 use std::sync::Arc;
