@@ -3,3 +3,4 @@
 pub mod env;
 
 pub use env::{Env, Step};
+pub mod urdf;

@@ -1,0 +1,78 @@
+//! URDF loading and validation.
+//!
+//! [`load`] reads a file, refuses what cannot be simulated with an error naming the file and
+//! the element ([`UrdfError`]), repairs what it may when [`LoadOptions::repair`] is set, and
+//! returns a plain [`RobotModel`] with the warnings it collected. [`find_legs`] discovers a
+//! quadruped's legs from the kinematic tree and [`inspect`] summarises a file for
+//! `kestrel inspect`. The loader never panics on input: urdf-rs is additionally run behind
+//! `catch_unwind`, so a bug in it becomes an error too.
+
+mod convert;
+mod error;
+mod inertia;
+mod legs;
+mod model;
+mod report;
+mod scan;
+
+use std::path::Path;
+
+pub use error::UrdfError;
+pub use legs::{BodyFrame, ForwardAxis, Leg, LegChain, LegPosition, Legs, find_legs};
+pub use model::{Geometry, Inertial, Joint, JointKind, Link, RobotModel, Shape};
+pub use report::{LegReport, RobotReport, inspect, inspect_str};
+
+pub(crate) use inertia::{from_shapes as inertial_from_shapes, shared_shape};
+#[allow(unused_imports)]
+pub(crate) use legs::rigid_groups;
+
+/// How forgiving the loader is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LoadOptions {
+    /// Repair what can be repaired instead of refusing it, with a warning each: non-positive
+    /// masses, non-physical inertias (recomputed from the collision geometry), degenerate
+    /// shapes (dropped), negative damping. NaN in a pose is never repaired.
+    pub repair: bool,
+    /// Replace implausible inertias (radius of gyration far beyond the link's size) by ones
+    /// computed from the collision geometry at the URDF's mass.
+    pub recompute_inertia: bool,
+}
+
+/// Load and validate a URDF file.
+pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<RobotModel, UrdfError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|source| UrdfError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    load_str(path, &text, options)
+}
+
+/// Load and validate URDF text; `file` is used in messages only.
+pub fn load_str(
+    file: impl AsRef<Path>,
+    text: &str,
+    options: &LoadOptions,
+) -> Result<RobotModel, UrdfError> {
+    let file = file.as_ref();
+    scan::prescan(file, text)?;
+    let stripped = scan::strip_visuals(text);
+    let parsed = std::panic::catch_unwind(|| rapier3d_urdf::urdf_rs::read_from_string(&stripped));
+    let robot = match parsed {
+        Ok(Ok(robot)) => robot,
+        Ok(Err(e)) => {
+            return Err(UrdfError::Parse {
+                file: file.to_path_buf(),
+                message: e.to_string(),
+            });
+        }
+        Err(_) => {
+            return Err(UrdfError::Parse {
+                file: file.to_path_buf(),
+                message: "the URDF parser failed on this document".into(),
+            });
+        }
+    };
+    convert::convert(file, &robot, options)
+}

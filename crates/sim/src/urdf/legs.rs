@@ -1,0 +1,435 @@
+//! Leg discovery from the kinematic tree, and the leg chains inverse kinematics works on.
+//!
+//! A leg is a chain of three actuated hinges (revolute or continuous) from the base's rigid
+//! group to a foot, each intermediate rigid group having exactly one actuated child and the
+//! last having none. Links joined by non-actuated joints (fixed, floating, ...) are one rigid
+//! group at q = 0. No link or joint name is looked at.
+
+use rapier3d::math::{Pose, Real, Vector};
+
+use super::model::{Geometry, RobotModel};
+
+/// Where a leg sits on the body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LegPosition {
+    /// Front left.
+    FrontLeft,
+    /// Front right.
+    FrontRight,
+    /// Rear left.
+    RearLeft,
+    /// Rear right.
+    RearRight,
+}
+
+impl LegPosition {
+    /// All four, in the order legs are stored.
+    pub const ALL: [LegPosition; 4] = [
+        LegPosition::FrontLeft,
+        LegPosition::FrontRight,
+        LegPosition::RearLeft,
+        LegPosition::RearRight,
+    ];
+
+    /// `front_left` etc.
+    pub fn name(self) -> &'static str {
+        match self {
+            LegPosition::FrontLeft => "front_left",
+            LegPosition::FrontRight => "front_right",
+            LegPosition::RearLeft => "rear_left",
+            LegPosition::RearRight => "rear_right",
+        }
+    }
+
+    /// Is this a front leg?
+    pub fn is_front(self) -> bool {
+        matches!(self, LegPosition::FrontLeft | LegPosition::FrontRight)
+    }
+
+    /// Is this a left leg?
+    pub fn is_left(self) -> bool {
+        matches!(self, LegPosition::FrontLeft | LegPosition::RearLeft)
+    }
+
+    /// The trot pair: front-left with rear-right is pair 0, the other diagonal pair 1.
+    pub fn trot_pair(self) -> usize {
+        match self {
+            LegPosition::FrontLeft | LegPosition::RearRight => 0,
+            LegPosition::FrontRight | LegPosition::RearLeft => 1,
+        }
+    }
+}
+
+/// The body's walking frame, as unit vectors in the base link frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyFrame {
+    /// Walking direction.
+    pub forward: Vector,
+    /// To the robot's left.
+    pub left: Vector,
+    /// Against gravity when standing.
+    pub up: Vector,
+}
+
+impl BodyFrame {
+    /// Base-frame coordinates of a point given as (forward, left, up) components.
+    pub fn to_base(&self, v: Vector) -> Vector {
+        self.forward * v.x + self.left * v.y + self.up * v.z
+    }
+
+    /// (forward, left, up) components of a base-frame vector.
+    pub fn from_base(&self, v: Vector) -> Vector {
+        Vector::new(v.dot(self.forward), v.dot(self.left), v.dot(self.up))
+    }
+}
+
+/// The kinematics of one leg: everything IK needs, taken from the URDF chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegChain {
+    /// `offsets[0]`: pose of joint 0's frame in the base link frame; `offsets[i]`: pose of
+    /// joint i's frame in joint i-1's frame (fixed joints in between folded in).
+    pub offsets: [Pose; 3],
+    /// Unit hinge axes, each in its own joint frame.
+    pub axes: [Vector; 3],
+    /// The foot point in joint 2's frame.
+    pub foot: Vector,
+    /// Joint position limits (continuous joints: +-pi).
+    pub limits: [[Real; 2]; 3],
+}
+
+impl LegChain {
+    /// Pose of each joint frame in the base frame at configuration `q`, after its rotation.
+    pub fn joint_poses(&self, q: [Real; 3]) -> [Pose; 3] {
+        let mut out = [Pose::IDENTITY; 3];
+        let mut acc = Pose::IDENTITY;
+        for i in 0..3 {
+            acc = acc
+                * self.offsets[i]
+                * Pose::from_rotation(rapier3d::math::Rotation::from_axis_angle(
+                    self.axes[i],
+                    q[i],
+                ));
+            out[i] = acc;
+        }
+        out
+    }
+
+    /// The foot point in the base frame at configuration `q`.
+    pub fn foot_position(&self, q: [Real; 3]) -> Vector {
+        self.joint_poses(q)[2].transform_point(self.foot)
+    }
+
+    /// The foot position and its 3x3 positional Jacobian (columns d foot / d q_i).
+    pub fn foot_jacobian(&self, q: [Real; 3]) -> (Vector, [Vector; 3]) {
+        let poses = self.joint_poses(q);
+        let foot = poses[2].transform_point(self.foot);
+        let mut cols = [Vector::ZERO; 3];
+        for i in 0..3 {
+            let axis = poses[i].rotation * self.axes[i];
+            cols[i] = axis.cross(foot - poses[i].translation);
+        }
+        (foot, cols)
+    }
+
+    /// The hip point (joint 0's origin) in the base frame.
+    pub fn hip(&self) -> Vector {
+        self.offsets[0].translation
+    }
+
+    /// Clamp a configuration into the joint limits.
+    pub fn clamp(&self, q: [Real; 3]) -> [Real; 3] {
+        let mut out = q;
+        for i in 0..3 {
+            out[i] = q[i].clamp(self.limits[i][0], self.limits[i][1]);
+        }
+        out
+    }
+}
+
+/// One leg found in the tree.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leg {
+    /// Where it sits.
+    pub position: LegPosition,
+    /// Indices of its three hinges in [`RobotModel::joints`], from the body outwards.
+    pub joints: [usize; 3],
+    /// The link carrying the foot point.
+    pub foot_link: usize,
+    /// Foot contact radius (a sphere on the foot link, else a default 1 cm).
+    pub foot_radius: Real,
+    /// Its kinematics.
+    pub chain: LegChain,
+}
+
+/// The four legs and the body frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Legs {
+    /// Legs in [`LegPosition::ALL`] order.
+    pub legs: [Leg; 4],
+    /// The walking frame.
+    pub frame: BodyFrame,
+}
+
+/// Which axis of the base frame points forward.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ForwardAxis {
+    /// The long axis of the rectangle of hips, signed towards positive base x or y.
+    #[default]
+    Auto,
+    /// Base +x.
+    #[serde(rename = "+x")]
+    PlusX,
+    /// Base -x.
+    #[serde(rename = "-x")]
+    MinusX,
+    /// Base +y.
+    #[serde(rename = "+y")]
+    PlusY,
+    /// Base -y.
+    #[serde(rename = "-y")]
+    MinusY,
+}
+
+/// Rigid groups at q = 0: for each link, the head link of its group (the root or the child of
+/// an actuated hinge) and the link's pose in the head's frame.
+pub(crate) fn rigid_groups(model: &RobotModel) -> (Vec<usize>, Vec<Pose>) {
+    let n = model.links.len();
+    let mut head = vec![usize::MAX; n];
+    let mut pose = vec![Pose::IDENTITY; n];
+    head[model.root] = model.root;
+    let mut stack = vec![model.root];
+    while let Some(l) = stack.pop() {
+        for j in model.child_joints(l) {
+            let joint = &model.joints[j];
+            let c = joint.child;
+            if joint.kind.is_actuated_hinge() {
+                head[c] = c;
+                pose[c] = Pose::IDENTITY;
+            } else {
+                head[c] = head[l];
+                pose[c] = pose[l] * joint.origin;
+            }
+            stack.push(c);
+        }
+    }
+    (head, pose)
+}
+
+struct Candidate {
+    joints: [usize; 3],
+    foot_link: usize,
+    foot_radius: Real,
+    chain: LegChain,
+    foot_at_zero: Vector,
+    foot_warnings: Vec<String>,
+}
+
+/// Find the foot of a leg ending in `group` (head link `h`, whose parent joint is the knee).
+fn find_foot(
+    model: &RobotModel,
+    head: &[usize],
+    pose: &[Pose],
+    h: usize,
+    warnings: &mut Vec<String>,
+) -> (usize, Vector, Real) {
+    // The deepest link of the group (farthest from the knee; a leaf on ties) is the foot.
+    let members: Vec<usize> = (0..model.links.len()).filter(|l| head[*l] == h).collect();
+    let is_leaf = |l: usize| model.child_joints(l).next().is_none();
+    let mut foot_link = h;
+    let mut best = -1.0;
+    for &m in &members {
+        let d = pose[m].translation.length();
+        if d > best + 1e-6 || (d > best - 1e-6 && is_leaf(m) && !is_leaf(foot_link)) {
+            best = d.max(best);
+            foot_link = m;
+        }
+    }
+    let mut point = pose[foot_link].translation;
+    let mut radius = 0.01;
+    for s in &model.links[foot_link].shapes {
+        if let Geometry::Sphere { radius: r } = s.geometry {
+            point = pose[foot_link].transform_point(s.pose.translation);
+            radius = r;
+        }
+    }
+    // A foot at the knee (as in some third-party Aibo files) would make the knee useless:
+    // take the far end of the group's collision shapes instead.
+    if point.length() < 0.01 {
+        let mut far = point;
+        for &m in &members {
+            for s in &model.links[m].shapes {
+                for e in s.geometry.extreme_points() {
+                    let p = pose[m].transform_point(s.pose.transform_point(e));
+                    if p.length() > far.length() {
+                        far = p;
+                    }
+                }
+            }
+        }
+        warnings.push(format!(
+            "leg ending at link \"{}\": the foot \"{}\" sits at the knee; the foot point is taken at the far end of the leg's collision shapes, {:.3} m from the knee",
+            model.links[h].name,
+            model.links[foot_link].name,
+            far.length()
+        ));
+        point = far;
+    }
+    (foot_link, point, radius)
+}
+
+/// Find the four legs of a quadruped. Returns the legs found (possibly fewer than four)
+/// and, if exactly four (or more, keeping the four lowest) were found, the [`Legs`].
+pub fn find_legs(
+    model: &RobotModel,
+    forward: ForwardAxis,
+    warnings: &mut Vec<String>,
+) -> Result<Legs, String> {
+    let (head, pose) = rigid_groups(model);
+    let root = model.root;
+    let hinges_out = |h: usize| -> Vec<usize> {
+        (0..model.joints.len())
+            .filter(|&j| {
+                let joint = &model.joints[j];
+                joint.kind.is_actuated_hinge() && head[joint.parent] == h
+            })
+            .collect()
+    };
+    let limits = |j: usize| -> [Real; 2] {
+        model.joints[j]
+            .limits
+            .unwrap_or([-std::f32::consts::PI, std::f32::consts::PI])
+    };
+    let mut candidates = Vec::new();
+    for j0 in hinges_out(root) {
+        let mut chain = vec![j0];
+        let mut h = model.joints[j0].child;
+        let mut ok = true;
+        loop {
+            let out = hinges_out(h);
+            match out.as_slice() {
+                [] => break,
+                [next] if chain.len() < 3 => {
+                    chain.push(*next);
+                    h = model.joints[*next].child;
+                }
+                _ => {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        if !ok || chain.len() != 3 {
+            continue;
+        }
+        let js = [chain[0], chain[1], chain[2]];
+        let mut offsets = [Pose::IDENTITY; 3];
+        for i in 0..3 {
+            let joint = &model.joints[js[i]];
+            offsets[i] = pose[joint.parent] * joint.origin;
+        }
+        let mut foot_warnings = Vec::new();
+        let (foot_link, foot, foot_radius) = find_foot(model, &head, &pose, h, &mut foot_warnings);
+        let chain = LegChain {
+            offsets,
+            axes: [
+                model.joints[js[0]].axis,
+                model.joints[js[1]].axis,
+                model.joints[js[2]].axis,
+            ],
+            foot,
+            limits: [limits(js[0]), limits(js[1]), limits(js[2])],
+        };
+        let foot_at_zero = chain.foot_position([0.0; 3]);
+        candidates.push(Candidate {
+            joints: js,
+            foot_link,
+            foot_radius,
+            chain,
+            foot_at_zero,
+            foot_warnings,
+        });
+    }
+    let found = candidates.len();
+    if found < 4 {
+        return Err(format!(
+            "found {found} leg(s) of three actuated joints from the base to a foot; a quadruped needs 4"
+        ));
+    }
+    if found > 4 {
+        // Legs hang down (URDF convention: base z up); a head or tail chain does not.
+        candidates.sort_by(|a, b| a.foot_at_zero.z.total_cmp(&b.foot_at_zero.z));
+        let dropped: Vec<&str> = candidates[4..]
+            .iter()
+            .map(|c| model.joints[c.joints[0]].name.as_str())
+            .collect();
+        warnings.push(format!(
+            "{found} three-joint chains found; the four with the lowest feet are the legs, the chains starting at {dropped:?} are held rigid"
+        ));
+        candidates.truncate(4);
+    }
+    for c in &mut candidates {
+        warnings.append(&mut c.foot_warnings);
+    }
+    let up = Vector::Z;
+    let centre = candidates
+        .iter()
+        .map(|c| c.chain.hip())
+        .fold(Vector::ZERO, |a, b| a + b)
+        * 0.25;
+    let forward = match forward {
+        ForwardAxis::PlusX => Vector::X,
+        ForwardAxis::MinusX => -Vector::X,
+        ForwardAxis::PlusY => Vector::Y,
+        ForwardAxis::MinusY => -Vector::Y,
+        ForwardAxis::Auto => {
+            // The spread of the hips along x and y: legs are further apart front to back.
+            let (mut sx, mut sy) = (0.0f32, 0.0f32);
+            for c in &candidates {
+                let d = c.chain.hip() - centre;
+                sx += d.x.abs();
+                sy += d.y.abs();
+            }
+            if sx >= sy { Vector::X } else { Vector::Y }
+        }
+    };
+    let left = up.cross(forward);
+    let frame = BodyFrame { forward, left, up };
+    let mut slots: [Option<Leg>; 4] = [None, None, None, None];
+    for c in candidates {
+        let d = c.chain.hip() - centre;
+        let front = d.dot(forward) > 0.0;
+        let is_left = d.dot(left) > 0.0;
+        let position = match (front, is_left) {
+            (true, true) => LegPosition::FrontLeft,
+            (true, false) => LegPosition::FrontRight,
+            (false, true) => LegPosition::RearLeft,
+            (false, false) => LegPosition::RearRight,
+        };
+        let slot = LegPosition::ALL
+            .iter()
+            .position(|p| *p == position)
+            .unwrap_or(0);
+        if slots[slot].is_some() {
+            return Err(format!(
+                "two legs sit at the {} corner; the hips do not form a rectangle around the body",
+                position.name()
+            ));
+        }
+        slots[slot] = Some(Leg {
+            position,
+            joints: c.joints,
+            foot_link: c.foot_link,
+            foot_radius: c.foot_radius,
+            chain: c.chain,
+        });
+    }
+    let [Some(a), Some(b), Some(c), Some(d)] = slots else {
+        return Err("the four legs do not occupy the four corners of the body".into());
+    };
+    Ok(Legs {
+        legs: [a, b, c, d],
+        frame,
+    })
+}

@@ -1,0 +1,111 @@
+//! `kestrel inspect`: what the loader made of a URDF.
+
+use std::path::Path;
+
+use super::{ForwardAxis, LoadOptions, RobotModel, UrdfError, find_legs};
+
+/// One leg, by URDF names.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct LegReport {
+    /// `front_left`, `front_right`, `rear_left` or `rear_right`.
+    pub name: String,
+    /// Its three joints, body outwards.
+    pub joints: Vec<String>,
+    /// The foot link.
+    pub foot: String,
+}
+
+/// A summary of a URDF; its JSON form is `kestrel inspect --json`'s output.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RobotReport {
+    /// The `<robot name>`.
+    pub name: String,
+    /// Number of links.
+    pub links: usize,
+    /// Number of joints.
+    pub joints: usize,
+    /// Total mass, kg.
+    pub mass_kg: f64,
+    /// The legs found (empty if the robot is not a quadruped).
+    pub legs: Vec<LegReport>,
+    /// Everything the loader warned about, including why no legs were found.
+    pub warnings: Vec<String>,
+}
+
+impl RobotReport {
+    /// Summarise a loaded model.
+    pub fn from_model(model: &RobotModel) -> Self {
+        let mut warnings = model.warnings.clone();
+        let legs = match find_legs(model, ForwardAxis::Auto, &mut warnings) {
+            Ok(legs) => legs
+                .legs
+                .iter()
+                .map(|leg| LegReport {
+                    name: leg.position.name().to_string(),
+                    joints: leg
+                        .joints
+                        .iter()
+                        .map(|j| model.joints[*j].name.clone())
+                        .collect(),
+                    foot: model.links[leg.foot_link].name.clone(),
+                })
+                .collect(),
+            Err(why) => {
+                warnings.push(format!("not a quadruped: {why}"));
+                Vec::new()
+            }
+        };
+        RobotReport {
+            name: model.name.clone(),
+            links: model.links.len(),
+            joints: model.joints.len(),
+            mass_kg: f64::from(model.mass()),
+            legs,
+            warnings,
+        }
+    }
+}
+
+impl std::fmt::Display for RobotReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "robot {}", self.name)?;
+        writeln!(
+            f,
+            "  {} links, {} joints, {:.3} kg",
+            self.links, self.joints, self.mass_kg
+        )?;
+        writeln!(f, "  legs: {}", self.legs.len())?;
+        for leg in &self.legs {
+            writeln!(
+                f,
+                "    {:<12} {} -> foot {}",
+                leg.name,
+                leg.joints.join(", "),
+                leg.foot
+            )?;
+        }
+        if !self.warnings.is_empty() {
+            writeln!(f, "  warnings:")?;
+            for w in &self.warnings {
+                writeln!(f, "    - {w}")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Load `path` with `options` and summarise it.
+pub fn inspect(path: impl AsRef<Path>, options: &LoadOptions) -> Result<RobotReport, UrdfError> {
+    let model = super::load(path, options)?;
+    Ok(RobotReport::from_model(&model))
+}
+
+/// [`inspect`] for URDF text.
+pub fn inspect_str(
+    file: impl AsRef<Path>,
+    text: &str,
+    options: &LoadOptions,
+) -> Result<RobotReport, UrdfError> {
+    let model = super::load_str(file, text, options)?;
+    Ok(RobotReport::from_model(&model))
+}

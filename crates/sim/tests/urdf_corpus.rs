@@ -1,0 +1,149 @@
+//! The loader on the project's own Aibo and on every file of the real-world corpus.
+
+use kestrel_sim::urdf::{self, LoadOptions, UrdfError};
+
+fn corpus(name: &str) -> String {
+    format!(
+        "{}/../../../shared/urdf-corpus/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+fn aibo() -> String {
+    format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn assert_quadruped(path: &str) {
+    let report =
+        urdf::inspect(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{path}: {e}"));
+    assert_eq!(report.legs.len(), 4, "{path}: {report}");
+    for leg in &report.legs {
+        assert_eq!(leg.joints.len(), 3, "{path}: {report}");
+    }
+    let mut names: Vec<&str> = report.legs.iter().map(|l| l.name.as_str()).collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["front_left", "front_right", "rear_left", "rear_right"]
+    );
+}
+
+#[test]
+fn aibo_has_four_legs_of_three_joints() {
+    assert_quadruped(&aibo());
+    let report = urdf::inspect(aibo(), &LoadOptions::default()).unwrap();
+    assert!((report.mass_kg - 1.5).abs() < 0.1, "{}", report.mass_kg);
+    assert!(report.warnings.is_empty(), "{report}");
+    let fl = report.legs.iter().find(|l| l.name == "front_left").unwrap();
+    assert_eq!(fl.joints, ["fl_rotator", "fl_abductor", "fl_knee"]);
+    assert_eq!(fl.foot, "fl_foot");
+}
+
+#[test]
+fn corpus_quadrupeds_have_four_legs_of_three_joints() {
+    for f in [
+        "unitree_a1.urdf",
+        "unitree_go2.urdf",
+        "stanford_pupper_v2b_floating.urdf",
+        "aibo_ers7_dkotfis.urdf",
+    ] {
+        assert_quadruped(&corpus(f));
+    }
+}
+
+#[test]
+fn ers7_warns_about_placeholders_and_head_chain() {
+    let report = urdf::inspect(corpus("aibo_ers7_dkotfis.urdf"), &LoadOptions::default()).unwrap();
+    let all = report.warnings.join("\n");
+    assert!(all.contains("headPan"), "{all}");
+    assert!(all.contains("radius of gyration"), "{all}");
+    assert!(all.contains("mesh"), "{all}");
+    let fl = report.legs.iter().find(|l| l.name == "front_left").unwrap();
+    assert!(fl.joints[0].starts_with("leg"), "{report}");
+}
+
+#[test]
+fn ers7_inertia_recomputed_on_request() {
+    let options = LoadOptions {
+        recompute_inertia: true,
+        ..Default::default()
+    };
+    let model = urdf::load(corpus("aibo_ers7_dkotfis.urdf"), &options).unwrap();
+    let all = model.warnings.join("\n");
+    assert!(all.contains("recomputed"), "{all}");
+    for link in &model.links {
+        if let Some(i) = link.inertial {
+            let largest = i
+                .inertia
+                .to_cols_array()
+                .iter()
+                .fold(0.0f32, |a, b| a.max(b.abs()));
+            assert!(largest < 0.05, "{}: {largest}", link.name);
+        }
+    }
+}
+
+#[test]
+fn husky_xacro_is_refused_naming_joint_and_attribute() {
+    let e = urdf::load(corpus("husky_xacro_leftover.urdf"), &LoadOptions::default()).unwrap_err();
+    assert!(matches!(e, UrdfError::Xacro { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(msg.contains("husky_xacro_leftover.urdf"), "{msg}");
+    assert!(msg.contains("joint \""), "{msg}");
+    assert!(msg.contains("`rpy`") || msg.contains("`xyz`"), "{msg}");
+}
+
+#[test]
+fn spot_macro_is_refused_for_having_no_links() {
+    let e = urdf::load(
+        corpus("spot_feet_macro_xacro_only.urdf"),
+        &LoadOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, UrdfError::NoLinks { .. }), "{e}");
+    assert!(e.to_string().contains("no <link>"), "{e}");
+}
+
+#[test]
+fn other_corpus_files_load_or_refuse_cleanly() {
+    for f in ["crazyflie_cf2x.urdf", "pr2_gripper_mimic.urdf"] {
+        let report = urdf::inspect(corpus(f), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(report.legs.is_empty(), "{f}: {report}");
+        assert!(report.mass_kg > 0.0);
+    }
+}
+
+#[test]
+fn report_serialises_with_the_documented_keys() {
+    let report = urdf::inspect(aibo(), &LoadOptions::default()).unwrap();
+    let json = serde_json::to_value(&report).unwrap();
+    for key in ["name", "links", "joints", "mass_kg", "legs", "warnings"] {
+        assert!(json.get(key).is_some(), "{key} missing in {json}");
+    }
+    let leg = &json["legs"][0];
+    for key in ["name", "joints", "foot"] {
+        assert!(leg.get(key).is_some(), "{key} missing in {leg}");
+    }
+}
+
+/// `cargo test -p kestrel-sim --test urdf_corpus -- --ignored --nocapture` prints what the
+/// loader makes of every file, for a human to read.
+#[test]
+#[ignore]
+fn print_reports() {
+    let mut files = vec![aibo()];
+    for entry in std::fs::read_dir(corpus("")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "urdf") {
+            files.push(path.display().to_string());
+        }
+    }
+    files.sort();
+    for f in files {
+        match urdf::inspect(&f, &LoadOptions::default()) {
+            Ok(r) => println!("{r}"),
+            Err(e) => println!("ERROR {e}\n"),
+        }
+    }
+}
