@@ -3,4 +3,6 @@
 pub mod env;
 
 pub use env::{Env, Step};
+pub mod quadruped;
+pub mod terrain;
 pub mod urdf;

@@ -1,0 +1,365 @@
+//! URDF model + legs -> a rapier multibody template (built once per env, cloned per reset).
+//!
+//! The simulated robot has 13 bodies: the base, which lumps every link not moved by a leg
+//! joint (head, tail, sensors: their joints are held at 0), and three bodies per leg, each
+//! lumping its fixed descendants (the foot). Contact shapes are the base's primitives and one
+//! sphere per foot only; leg segments do not touch the ground (perf-notes.md: colliders only
+//! on torso and feet, leg masses kept as mass properties).
+
+use rapier3d::dynamics::{
+    GenericJointBuilder, ImpulseJointSet, JointAxesMask, JointAxis, MotorModel,
+    MultibodyJointHandle, MultibodyJointSet, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+};
+use rapier3d::geometry::{ColliderBuilder, ColliderHandle, ColliderSet};
+use rapier3d::math::{Pose, Real, Vector};
+use rapier3d::prelude::MassProperties;
+
+use super::config::QuadrupedConfig;
+use crate::urdf::{Geometry, Legs, RobotModel, UrdfError};
+
+/// The servo of one leg joint, after URDF values and config overrides.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Servo {
+    /// Torque limit at rest, N m.
+    pub effort: Real,
+    /// No-load speed: available torque reaches zero here, rad/s.
+    pub velocity: Real,
+    /// Viscous joint damping, N m s/rad.
+    pub damping: Real,
+    /// Position limits, rad.
+    pub limits: [Real; 2],
+}
+
+/// The rapier sets of one robot (no ground), cloneable.
+#[derive(Clone)]
+pub(crate) struct RobotSets {
+    pub bodies: RigidBodySet,
+    pub colliders: ColliderSet,
+    pub multibodies: MultibodyJointSet,
+    pub impulse_joints: ImpulseJointSet,
+}
+
+/// Where things are in the sets.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Handles {
+    pub base: RigidBodyHandle,
+    /// Joint handle of each leg joint, in leg order (leg-major).
+    pub joints: [MultibodyJointHandle; 12],
+    /// The lower-leg body of each leg.
+    pub shins: [RigidBodyHandle; 4],
+    /// The foot sphere of each leg.
+    pub feet: [ColliderHandle; 4],
+    /// The foot point in the shin body frame.
+    pub foot_local: [Vector; 4],
+}
+
+/// Per-link group membership: the sim body (0 = base, 1 + 3 * leg + k) and pose in its frame.
+fn sim_groups(model: &RobotModel, legs: &Legs) -> (Vec<usize>, Vec<Pose>) {
+    let n = model.links.len();
+    let mut group = vec![0usize; n];
+    let mut pose = vec![Pose::IDENTITY; n];
+    let mut starts = vec![None; model.joints.len()];
+    for (l, leg) in legs.legs.iter().enumerate() {
+        for (k, j) in leg.joints.iter().enumerate() {
+            starts[*j] = Some(1 + 3 * l + k);
+        }
+    }
+    let mut stack = vec![model.root];
+    while let Some(link) = stack.pop() {
+        for j in model.child_joints(link) {
+            let joint = &model.joints[j];
+            let c = joint.child;
+            match starts[j] {
+                Some(g) => {
+                    group[c] = g;
+                    pose[c] = Pose::IDENTITY;
+                }
+                None => {
+                    group[c] = group[link];
+                    pose[c] = pose[link] * joint.origin;
+                }
+            }
+            stack.push(c);
+        }
+    }
+    (group, pose)
+}
+
+/// The servos of the 12 leg joints, with config overrides, and warnings on placeholders.
+pub(crate) fn servos(
+    model: &RobotModel,
+    legs: &Legs,
+    config: &QuadrupedConfig,
+    warnings: &mut Vec<String>,
+) -> Result<[Servo; 12], UrdfError> {
+    let mut out = [Servo {
+        effort: 0.0,
+        velocity: 0.0,
+        damping: 0.0,
+        limits: [0.0; 2],
+    }; 12];
+    let weight = model.mass() * 9.81;
+    for (l, leg) in legs.legs.iter().enumerate() {
+        for k in 0..3 {
+            let j = &model.joints[leg.joints[k]];
+            let s = Servo {
+                effort: config.servo.effort_nm.unwrap_or(j.effort),
+                velocity: config.servo.velocity_rad_s.unwrap_or(j.velocity),
+                damping: config.servo.damping_nms.unwrap_or(j.damping),
+                limits: leg.chain.limits[k],
+            };
+            let el = format!("joint \"{}\" > limit", j.name);
+            if !(s.effort > 0.0) {
+                return Err(UrdfError::Unusable {
+                    file: model.source.clone(),
+                    message: format!(
+                        "{el}: effort {} N m: a leg joint needs a positive torque limit; set servo.effort_nm",
+                        s.effort
+                    ),
+                });
+            }
+            if config.servo.enabled && !(s.velocity > 0.0) {
+                return Err(UrdfError::Unusable {
+                    file: model.source.clone(),
+                    message: format!(
+                        "{el}: velocity {} rad/s: the servo model needs a positive speed limit; set servo.velocity_rad_s",
+                        s.velocity
+                    ),
+                });
+            }
+            // A leg of length L holding a quarter of the weight needs about m g L / 4.
+            let leg_len = leg.chain.foot_position([0.0; 3]).distance(leg.chain.hip());
+            if config.servo.effort_nm.is_none() && s.effort > 100.0 * weight * leg_len {
+                warnings.push(format!(
+                    "{el}: effort {} N m is over 100 times what holding the robot needs; a placeholder? (servo.effort_nm overrides it)",
+                    s.effort
+                ));
+            }
+            if config.servo.velocity_rad_s.is_none() && s.velocity < 1.0 {
+                warnings.push(format!(
+                    "{el}: velocity {} rad/s is too slow to walk; a placeholder? (servo.velocity_rad_s overrides it)",
+                    s.velocity
+                ));
+            }
+            if config.servo.damping_nms.is_none() && s.damping * s.velocity > s.effort {
+                warnings.push(format!(
+                    "joint \"{}\" > dynamics: damping {} N m s/rad absorbs the whole torque below the speed limit; a placeholder? (servo.damping_nms overrides it)",
+                    j.name, s.damping
+                ));
+            }
+            out[3 * l + k] = s;
+        }
+    }
+    Ok(out)
+}
+
+fn mass_of(model: &RobotModel, links: &[(usize, Pose)]) -> MassProperties {
+    let mut total = MassProperties::default();
+    for (l, pose) in links {
+        if let Some(i) = model.links[*l].inertial {
+            total +=
+                MassProperties::with_inertia_matrix(i.com, i.mass, i.inertia).transform_by(pose);
+        }
+    }
+    total
+}
+
+/// Build the robot's rapier sets at q = 0 with the base frame at the world origin.
+pub(crate) fn build_sets(
+    model: &RobotModel,
+    legs: &Legs,
+    servos: &[Servo; 12],
+    config: &QuadrupedConfig,
+    warnings: &mut Vec<String>,
+) -> (RobotSets, Handles) {
+    let (group, pose) = sim_groups(model, legs);
+    let members = |g: usize| -> Vec<(usize, Pose)> {
+        (0..model.links.len())
+            .filter(|l| group[*l] == g)
+            .map(|l| (l, pose[l]))
+            .collect()
+    };
+    let mut bodies = RigidBodySet::new();
+    let mut colliders = ColliderSet::new();
+    let mut multibodies = MultibodyJointSet::new();
+
+    // Base.
+    let base_members = members(0);
+    let base_mass = mass_of(model, &base_members);
+    let base = bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .additional_mass_properties(base_mass)
+            .can_sleep(false)
+            .build(),
+    );
+    let hips: Vec<Vector> = legs.legs.iter().map(|l| l.chain.hip()).collect();
+    let up = legs.frame.up;
+    let lowest_hip = hips
+        .iter()
+        .map(|h| h.dot(up))
+        .fold(Real::INFINITY, Real::min);
+    let leg_len = legs
+        .legs
+        .iter()
+        .map(|l| l.chain.foot_position([0.0; 3]).distance(l.chain.hip()))
+        .fold(0.0, Real::max);
+    let mut base_shapes = 0;
+    for (l, p) in &base_members {
+        for s in &model.links[*l].shapes {
+            let (shape, extra) = crate::urdf::shared_shape(&s.geometry);
+            let at = *p * s.pose;
+            // A body shape reaching half a leg below the hips would stand the robot on its belly
+            // (e.g. a body cylinder modelled along the wrong axis): leave it out.
+            let lowest = s
+                .geometry
+                .extreme_points()
+                .iter()
+                .map(|e| at.transform_point(*e).dot(up))
+                .fold(Real::INFINITY, Real::min);
+            if lowest < lowest_hip - 0.5 * leg_len {
+                warnings.push(format!(
+                    "link \"{}\": a collision shape reaches {:.3} m below the hips; it is left out of the contact model",
+                    model.links[*l].name,
+                    lowest_hip - lowest
+                ));
+                continue;
+            }
+            colliders.insert_with_parent(
+                ColliderBuilder::new(shape)
+                    .position(at * extra)
+                    .density(0.0)
+                    .build(),
+                base,
+                &mut bodies,
+            );
+            base_shapes += 1;
+        }
+    }
+    if base_shapes == 0 {
+        // Fall back on a slab spanning the hips, so a fallen robot still lands on something.
+        let f = legs.frame;
+        let centre = hips.iter().fold(Vector::ZERO, |a, b| a + *b) * 0.25;
+        let half_len = hips
+            .iter()
+            .map(|h| (*h - centre).dot(f.forward).abs())
+            .fold(0.0, Real::max);
+        let half_wid = hips
+            .iter()
+            .map(|h| (*h - centre).dot(f.left).abs())
+            .fold(0.0, Real::max);
+        let g = Geometry::Box {
+            half_extents: Vector::new(half_len.max(0.02), half_wid.max(0.02), 0.02),
+        };
+        let (shape, _) = crate::urdf::shared_shape(&g);
+        let rot = rapier3d::math::Rotation::from_mat3(&rapier3d::math::Matrix::from_cols(
+            f.forward, f.left, f.up,
+        ));
+        colliders.insert_with_parent(
+            ColliderBuilder::new(shape)
+                .position(Pose::from_parts(centre, rot))
+                .density(0.0)
+                .build(),
+            base,
+            &mut bodies,
+        );
+        warnings.push(
+            "the base has no usable primitive collision shape; a box spanning the hips stands in"
+                .into(),
+        );
+    }
+
+    let mut joints = Vec::with_capacity(12);
+    let mut shins = [base; 4];
+    let mut feet = Vec::with_capacity(4);
+    let mut foot_local = [Vector::ZERO; 4];
+    for (l, leg) in legs.legs.iter().enumerate() {
+        let mut parent = base;
+        let mut parent_pose = Pose::IDENTITY;
+        for k in 0..3 {
+            let g = 1 + 3 * l + k;
+            let j = &model.joints[leg.joints[k]];
+            let frame1 = pose[j.parent] * j.origin;
+            let world = parent_pose * frame1;
+            let mut mp = mass_of(model, &members(g));
+            if mp.mass() <= 0.0 {
+                warnings.push(format!(
+                    "link \"{}\" moves with joint \"{}\" but has no mass; given 1 g so the joint has inertia",
+                    model.links[j.child].name, j.name
+                ));
+                let i =
+                    crate::urdf::inertial_from_shapes(&model.links[j.child].shapes, 0.001, 0.01);
+                mp = MassProperties::with_inertia_matrix(i.com, i.mass, i.inertia);
+            }
+            let body = bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(world)
+                    .additional_mass_properties(mp)
+                    .can_sleep(false)
+                    .build(),
+            );
+            let basis =
+                Pose::from_rotation(rapier3d::dynamics::GenericJoint::complete_ang_frame(j.axis));
+            let servo = servos[3 * l + k];
+            let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(frame1 * basis)
+                .local_frame2(basis)
+                .limits(JointAxis::AngX, servo.limits)
+                .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                .motor_position(JointAxis::AngX, 0.0, config.kp, config.kd)
+                .motor_max_force(JointAxis::AngX, servo.effort)
+                .contacts_enabled(false)
+                .build();
+            let handle = multibodies
+                .insert(parent, body, joint, true)
+                .expect("a tree of fresh bodies always forms a multibody");
+            joints.push(handle);
+            parent = body;
+            parent_pose = world;
+        }
+        shins[l] = parent;
+        let foot = leg.chain.foot;
+        let collider = colliders.insert_with_parent(
+            ColliderBuilder::ball(leg.foot_radius)
+                .translation(foot)
+                .density(0.0)
+                .build(),
+            parent,
+            &mut bodies,
+        );
+        feet.push(collider);
+        foot_local[l] = foot;
+    }
+
+    // Damping: zero rapier's default 0.1 on every free angular dof (the floating base's
+    // included: a stabiliser the real robot does not have), then the servos' own.
+    if let Some((mb, _)) = multibodies.get_mut(joints[0]) {
+        mb.damping_mut().fill(0.0);
+        mb.set_self_contacts_enabled(false);
+    }
+    for (i, h) in joints.iter().enumerate() {
+        if let Some((mb, link)) = multibodies.get_mut(*h) {
+            let dof = mb.link(link).map(|l| l.assembly_id());
+            if let Some(dof) = dof {
+                mb.damping_mut()[dof] = servos[i].damping;
+                mb.armature_mut()[dof] = config.armature;
+            }
+        }
+    }
+    let joints: [MultibodyJointHandle; 12] = joints.try_into().expect("12 leg joints");
+    let feet: [ColliderHandle; 4] = feet.try_into().expect("4 feet");
+    (
+        RobotSets {
+            bodies,
+            colliders,
+            multibodies,
+            impulse_joints: ImpulseJointSet::new(),
+        },
+        Handles {
+            base,
+            joints,
+            shins,
+            feet,
+            foot_local,
+        },
+    )
+}

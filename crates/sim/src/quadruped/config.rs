@@ -1,0 +1,212 @@
+//! [`QuadrupedConfig`]: every simulator setting of the quadruped task, with defaults.
+
+use rapier3d::math::Real;
+use serde::{Deserialize, Serialize};
+
+use crate::terrain::TerrainConfig;
+use crate::urdf::ForwardAxis;
+
+/// The servo model. Values left out come from the URDF (`<limit effort velocity>`,
+/// `<dynamics damping>`); set them to override placeholder values in third-party files.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ServoConfig {
+    /// Apply the torque-speed line (available torque falling linearly from `effort` at rest
+    /// to zero at `velocity`). Off: a constant torque cap of `effort`.
+    pub enabled: bool,
+    /// Override of every leg joint's `effort`, N m.
+    pub effort_nm: Option<Real>,
+    /// Override of every leg joint's `velocity` (no-load speed), rad/s.
+    pub velocity_rad_s: Option<Real>,
+    /// Override of every leg joint's `<dynamics damping>`, N m s/rad.
+    pub damping_nms: Option<Real>,
+}
+
+impl Default for ServoConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            effort_nm: None,
+            velocity_rad_s: None,
+            damping_nms: None,
+        }
+    }
+}
+
+/// When an episode counts as a fall.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FallConfig {
+    /// Torso roll or pitch beyond this, degrees.
+    pub max_tilt_deg: Real,
+    /// Torso (centre of the hips) below this height above the ground, m.
+    pub min_height_m: Real,
+}
+
+impl Default for FallConfig {
+    fn default() -> Self {
+        Self {
+            max_tilt_deg: 60.0,
+            min_height_m: 0.05,
+        }
+    }
+}
+
+/// Everything the quadruped simulation needs besides the robot itself.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QuadrupedConfig {
+    /// Physics time step, s.
+    pub dt: Real,
+    /// rapier solver iterations per step.
+    pub solver_iterations: usize,
+    /// Physics steps per control step (one `Env::step`).
+    pub control_substeps: usize,
+    /// PD position gain of the joint motors, N m/rad (force-based: physical units).
+    pub kp: Real,
+    /// PD velocity gain of the joint motors, N m s/rad.
+    pub kd: Real,
+    /// Rotor armature (reflected inertia) added on every leg joint, kg m^2.
+    pub armature: Real,
+    /// The servo model.
+    pub servo: ServoConfig,
+    /// The ground.
+    pub terrain: TerrainConfig,
+    /// Ground friction coefficient, drawn uniformly from `[low, high]` per scenario seed.
+    pub friction: [Real; 2],
+    /// Episode length, s.
+    pub episode_s: Real,
+    /// The fall rule.
+    pub fall: FallConfig,
+    /// Which way is forward on the robot's base link.
+    pub forward: ForwardAxis,
+    /// Recompute implausible URDF inertias from collision geometry when loading.
+    pub recompute_inertia: bool,
+    /// Repair invalid URDF values (with warnings) instead of refusing the file.
+    pub repair: bool,
+}
+
+impl Default for QuadrupedConfig {
+    fn default() -> Self {
+        Self {
+            dt: 0.005,
+            solver_iterations: 2,
+            control_substeps: 2,
+            kp: 6.0,
+            kd: 0.06,
+            armature: 0.001,
+            servo: ServoConfig::default(),
+            terrain: TerrainConfig::Flat,
+            friction: [0.7, 1.0],
+            episode_s: 8.0,
+            fall: FallConfig::default(),
+            forward: ForwardAxis::Auto,
+            recompute_inertia: false,
+            repair: false,
+        }
+    }
+}
+
+/// A config value out of range: the dotted key and what was expected.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{key}: {message}")]
+pub struct ConfigError {
+    /// Dotted path of the key, e.g. `fall.max_tilt_deg`.
+    pub key: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+fn check(ok: bool, key: &str, message: String) -> Result<(), ConfigError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ConfigError {
+            key: key.to_string(),
+            message,
+        })
+    }
+}
+
+fn positive(key: &str, v: Real) -> Result<(), ConfigError> {
+    check(
+        v.is_finite() && v > 0.0,
+        key,
+        format!("{v}: expected a positive number"),
+    )
+}
+
+fn non_negative(key: &str, v: Real) -> Result<(), ConfigError> {
+    check(
+        v.is_finite() && v >= 0.0,
+        key,
+        format!("{v}: expected a number >= 0"),
+    )
+}
+
+impl QuadrupedConfig {
+    /// Check every value; the error names the key.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("dt", self.dt)?;
+        check(
+            self.dt <= 0.02,
+            "dt",
+            format!("{}: expected at most 0.02 s", self.dt),
+        )?;
+        check(
+            (1..=64).contains(&self.solver_iterations),
+            "solver_iterations",
+            format!("{}: expected 1 to 64", self.solver_iterations),
+        )?;
+        check(
+            (1..=100).contains(&self.control_substeps),
+            "control_substeps",
+            format!("{}: expected 1 to 100", self.control_substeps),
+        )?;
+        positive("kp", self.kp)?;
+        non_negative("kd", self.kd)?;
+        non_negative("armature", self.armature)?;
+        if let Some(v) = self.servo.effort_nm {
+            positive("servo.effort_nm", v)?;
+        }
+        if let Some(v) = self.servo.velocity_rad_s {
+            positive("servo.velocity_rad_s", v)?;
+        }
+        if let Some(v) = self.servo.damping_nms {
+            non_negative("servo.damping_nms", v)?;
+        }
+        self.terrain.validate().map_err(|m| {
+            let (key, message) = m.split_once(" = ").unwrap_or(("terrain", m.as_str()));
+            ConfigError {
+                key: key.to_string(),
+                message: message.to_string(),
+            }
+        })?;
+        let [lo, hi] = self.friction;
+        check(
+            lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi,
+            "friction",
+            format!("[{lo}, {hi}]: expected 0 < low <= high"),
+        )?;
+        positive("episode_s", self.episode_s)?;
+        check(
+            self.fall.max_tilt_deg.is_finite()
+                && self.fall.max_tilt_deg > 0.0
+                && self.fall.max_tilt_deg <= 180.0,
+            "fall.max_tilt_deg",
+            format!("{}: expected 0 < value <= 180", self.fall.max_tilt_deg),
+        )?;
+        non_negative("fall.min_height_m", self.fall.min_height_m)?;
+        Ok(())
+    }
+
+    /// Seconds of simulated time per control step.
+    pub fn control_dt(&self) -> Real {
+        self.dt * self.control_substeps as Real
+    }
+
+    /// Control steps in one episode.
+    pub fn episode_steps(&self) -> usize {
+        (self.episode_s / self.control_dt()).round().max(1.0) as usize
+    }
+}

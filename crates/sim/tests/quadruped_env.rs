@@ -1,0 +1,158 @@
+//! The quadruped env on the project's Aibo: standing, damping, falls, divergence, config.
+
+use kestrel_sim::Env;
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, run_episode};
+use kestrel_sim::terrain::TerrainConfig;
+
+fn aibo() -> String {
+    format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn env(config: QuadrupedConfig) -> QuadrupedEnv {
+    QuadrupedEnv::from_urdf(aibo(), config).unwrap()
+}
+
+#[test]
+fn aibo_stands_still_with_zero_targets() {
+    let mut e = env(QuadrupedConfig {
+        episode_s: 2.0,
+        ..Default::default()
+    });
+    assert!(e.warnings().is_empty(), "{:?}", e.warnings());
+    let start = e.reset(1);
+    let m = run_episode(&mut e, 1, |_| [0.0; 12]);
+    assert!(!m.fell, "{m:?}");
+    assert!(m.distance_m.abs() < 0.02, "{m:?}");
+    let obs = e.step(&[0.0; 12]).observation;
+    // Standing on straight legs: hips about a leg length above the ground.
+    assert!(obs.torso_position[2] > 0.1, "{obs:?} (start {start:?})");
+}
+
+#[test]
+fn floating_base_damping_stays_zero() {
+    let mut e = env(QuadrupedConfig::default());
+    let d = e.multibody_damping();
+    assert_eq!(d.len(), 18);
+    assert!(d[..6].iter().all(|v| *v == 0.0), "{d:?}");
+    assert!(d[6..].iter().all(|v| (*v - 0.02).abs() < 1e-6), "{d:?}");
+    e.reset(3);
+    for _ in 0..50 {
+        e.step(&[0.1; 12]);
+    }
+    let d = e.multibody_damping();
+    assert!(d[..6].iter().all(|v| *v == 0.0), "{d:?}");
+}
+
+#[test]
+fn tipped_past_sixty_degrees_is_a_fall() {
+    for (roll, pitch) in [(61f32, 0f32), (0.0, 61.0), (0.0, -61.0), (-61.0, 0.0)] {
+        let mut e = env(QuadrupedConfig::default());
+        e.reset(0);
+        e.tilt_torso(roll.to_radians(), pitch.to_radians());
+        let s = e.step(&[0.0; 12]);
+        assert!(
+            s.terminated,
+            "roll {roll} pitch {pitch}: {:?}",
+            s.observation
+        );
+        assert!(e.metrics().fell);
+    }
+    // 30 degrees is not a fall.
+    let mut e = env(QuadrupedConfig::default());
+    e.reset(0);
+    e.tilt_torso(30f32.to_radians(), 0.0);
+    let s = e.step(&[0.0; 12]);
+    assert!(!s.terminated, "{:?}", s.observation);
+}
+
+#[test]
+fn nan_targets_do_not_panic_and_huge_gains_end_as_failures() {
+    let mut e = env(QuadrupedConfig {
+        episode_s: 1.0,
+        ..Default::default()
+    });
+    let m = run_episode(&mut e, 0, |_| [f32::NAN; 12]);
+    assert!(m.time_s > 0.0);
+    let mut e = env(QuadrupedConfig {
+        kp: 1e6,
+        kd: 1e6,
+        episode_s: 1.0,
+        ..Default::default()
+    });
+    let m = run_episode(&mut e, 0, |obs| {
+        let mut a = [0.0; 12];
+        for (i, v) in a.iter_mut().enumerate() {
+            *v = if (obs.time * 50.0) as usize % 2 == 0 {
+                1.0
+            } else {
+                -1.0
+            } * (i as f32 * 0.1);
+        }
+        a
+    });
+    assert!(m.time_s > 0.0, "{m:?}");
+    if m.diverged {
+        assert!(m.fell && m.distance_m == 0.0, "{m:?}");
+    }
+}
+
+#[test]
+fn reset_is_deterministic() {
+    let mut e = env(QuadrupedConfig {
+        episode_s: 1.0,
+        terrain: TerrainConfig::Rough {
+            amplitude_m: 0.01,
+            cell_m: 0.05,
+            size_m: 4.0,
+        },
+        ..Default::default()
+    });
+    let ctl = |o: &kestrel_sim::quadruped::QuadrupedObservation| {
+        let s = (o.time * 10.0).sin() * 0.2;
+        [s, 0.0, s, -s, 0.0, -s, -s, 0.0, -s, s, 0.0, s]
+    };
+    let a = run_episode(&mut e, 7, ctl);
+    let b = run_episode(&mut e, 7, ctl);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn config_rejects_bad_values_naming_the_key() {
+    let bad = QuadrupedConfig {
+        dt: -1.0,
+        ..Default::default()
+    };
+    assert_eq!(bad.validate().unwrap_err().key, "dt");
+    let bad = QuadrupedConfig {
+        friction: [1.0, 0.5],
+        ..Default::default()
+    };
+    assert_eq!(bad.validate().unwrap_err().key, "friction");
+    let bad = QuadrupedConfig {
+        terrain: TerrainConfig::Rough {
+            amplitude_m: 0.01,
+            cell_m: -0.05,
+            size_m: 4.0,
+        },
+        ..Default::default()
+    };
+    assert_eq!(bad.validate().unwrap_err().key, "terrain.cell_m");
+}
+
+#[test]
+fn config_deserialises_with_defaults_and_denies_unknown_keys() {
+    let c: QuadrupedConfig =
+        serde_json::from_str(r#"{"dt": 0.0025, "servo": {"effort_nm": 2.0}}"#).unwrap();
+    assert_eq!(c.dt, 0.0025);
+    assert_eq!(c.servo.effort_nm, Some(2.0));
+    assert!(c.servo.enabled);
+    assert_eq!(
+        c.solver_iterations,
+        QuadrupedConfig::default().solver_iterations
+    );
+    let e = serde_json::from_str::<QuadrupedConfig>(r#"{"dtt": 0.0025}"#).unwrap_err();
+    assert!(e.to_string().contains("dtt"), "{e}");
+    let t: QuadrupedConfig =
+        serde_json::from_str(r#"{"terrain": {"kind": "rough", "amplitude_m": 0.02}}"#).unwrap();
+    assert!(matches!(t.terrain, TerrainConfig::Rough { .. }));
+}
