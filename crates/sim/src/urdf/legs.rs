@@ -232,6 +232,7 @@ fn find_foot(
     head: &[usize],
     pose: &[Pose],
     h: usize,
+    hip: Vector,
     warnings: &mut Vec<String>,
 ) -> (usize, Vector, Real) {
     // The deepest link of the group (farthest from the knee; a leaf on ties) is the foot.
@@ -255,14 +256,14 @@ fn find_foot(
         }
     }
     // A foot at the knee (as in some third-party Aibo files) would make the knee useless:
-    // take the far end of the group's collision shapes instead.
+    // take the end of the group's collision shapes farthest from the hip instead.
     if point.length() < 0.01 {
         let mut far = point;
         for &m in &members {
             for s in &model.links[m].shapes {
                 for e in s.geometry.extreme_points() {
                     let p = pose[m].transform_point(s.pose.transform_point(e));
-                    if p.length() > far.length() {
+                    if p.distance(hip) > far.distance(hip) + 1e-6 {
                         far = p;
                     }
                 }
@@ -329,18 +330,22 @@ pub fn find_legs(
             let joint = &model.joints[js[i]];
             offsets[i] = pose[joint.parent] * joint.origin;
         }
-        let mut foot_warnings = Vec::new();
-        let (foot_link, foot, foot_radius) = find_foot(model, &head, &pose, h, &mut foot_warnings);
-        let chain = LegChain {
+        let mut chain = LegChain {
             offsets,
             axes: [
                 model.joints[js[0]].axis,
                 model.joints[js[1]].axis,
                 model.joints[js[2]].axis,
             ],
-            foot,
+            foot: Vector::ZERO,
             limits: [limits(js[0]), limits(js[1]), limits(js[2])],
         };
+        // The hip in the knee frame at q = 0: the foot is the end of the leg away from it.
+        let hip_in_knee = chain.joint_poses([0.0; 3])[2].inverse_transform_point(chain.hip());
+        let mut foot_warnings = Vec::new();
+        let (foot_link, foot, foot_radius) =
+            find_foot(model, &head, &pose, h, hip_in_knee, &mut foot_warnings);
+        chain.foot = foot;
         let foot_at_zero = chain.foot_position([0.0; 3]);
         candidates.push(Candidate {
             joints: js,

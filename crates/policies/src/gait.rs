@@ -1,0 +1,415 @@
+//! Kohl & Stone's 12-parameter trot: half-elliptical foot loci in the body frame, diagonal
+//! pairs half a period apart, through leg IK to 12 joint targets.
+//!
+//! Lengths are in metres in the body's walking frame (x forward, y outwards from the body
+//! side of each leg, z up), relative to each leg's hip (its first joint's origin).
+
+use kestrel_sim::quadruped::QuadrupedObservation;
+use kestrel_sim::urdf::{BodyFrame, Legs};
+use rapier3d::math::{Real, Vector};
+
+use crate::ik::LegIk;
+
+/// The names of the 12 parameters, in [`GaitLocus::to_array`] order.
+pub const PARAM_NAMES: [&str; 12] = [
+    "front_locus_height",
+    "front_locus_x",
+    "front_locus_y",
+    "rear_locus_height",
+    "rear_locus_x",
+    "rear_locus_y",
+    "locus_length",
+    "locus_skew",
+    "front_body_height",
+    "rear_body_height",
+    "period",
+    "duty_factor",
+];
+
+/// Leg length (hip to foot, straight) of the Aibo ERS-210 the default gait is written for, m.
+pub const AIBO_LEG_LENGTH_M: Real = 0.1301;
+
+/// Kohl & Stone's gait parameters (the lecture's list), in order.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaitLocus {
+    /// 1. Front feet: height of the swing half-ellipse above the stance line, m.
+    pub front_locus_height: Real,
+    /// 2. Front feet: forward offset of the locus centre from the hip, m.
+    pub front_locus_x: Real,
+    /// 3. Front feet: outward offset of the locus from the hip, m.
+    pub front_locus_y: Real,
+    /// 4. Rear feet: swing height, m.
+    pub rear_locus_height: Real,
+    /// 5. Rear feet: forward offset, m.
+    pub rear_locus_x: Real,
+    /// 6. Rear feet: outward offset, m.
+    pub rear_locus_y: Real,
+    /// 7. Length of the locus along x (the stride in the body frame), m.
+    pub locus_length: Real,
+    /// 8. Skew multiplier in the x-y plane: outward shift per metre of forward travel along
+    ///    the locus, opposite on the two sides (for turning; 0 walks straight).
+    pub locus_skew: Real,
+    /// 9. Height of the front hips above the stance line (the ground), m.
+    pub front_body_height: Real,
+    /// 10. Height of the rear hips above the ground, m.
+    pub rear_body_height: Real,
+    /// 11. Time each foot takes through its locus, s.
+    pub period: Real,
+    /// 12. Fraction of the period each foot spends on the ground, in (0, 1).
+    pub duty_factor: Real,
+}
+
+impl Default for GaitLocus {
+    /// A deliberately poor but stable trot for the ERS-210-sized Aibo (about 0.1-0.15 m/s):
+    /// short strides, low steps, a slow period, a long stance.
+    fn default() -> Self {
+        Self {
+            front_locus_height: 0.015,
+            front_locus_x: 0.0,
+            front_locus_y: 0.01,
+            rear_locus_height: 0.015,
+            rear_locus_x: 0.0,
+            rear_locus_y: 0.01,
+            locus_length: 0.04,
+            locus_skew: 0.0,
+            front_body_height: 0.105,
+            rear_body_height: 0.105,
+            period: 0.5,
+            duty_factor: 0.6,
+        }
+    }
+}
+
+/// Why a gait cannot be used.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("gait parameter {name} = {value}: {expected}")]
+pub struct GaitError {
+    /// The parameter.
+    pub name: &'static str,
+    /// Its value.
+    pub value: Real,
+    /// What was expected.
+    pub expected: String,
+}
+
+impl GaitLocus {
+    /// The default gait scaled to a robot whose legs are `leg_length_m` long: lengths in
+    /// proportion, the period by the square root (equal Froude number).
+    pub fn default_for_leg_length(leg_length_m: Real) -> Self {
+        Self::default().scaled(leg_length_m / AIBO_LEG_LENGTH_M)
+    }
+
+    /// The default gait for a robot's legs: scaled to their mean straight-leg length, then,
+    /// if some foot target falls outside that robot's workspace (joint limits and segment
+    /// lengths differ between robots of the same leg length), fitted into it: the body raised
+    /// in 2 mm steps (up to 95% of the leg length) and, failing that, the steps made smaller,
+    /// until every target over a period is reachable within 0.5 mm. Without such a fit, the
+    /// reachable-best one found.
+    pub fn default_for(legs: &Legs) -> Self {
+        let length = leg_length(legs);
+        let base = Self::default_for_leg_length(length);
+        let mut best = (worst_ik_error(legs, &base, 40), base);
+        for step_scale in [1.0, 0.8, 0.6] {
+            let mut locus = base;
+            locus.front_locus_height *= step_scale;
+            locus.rear_locus_height *= step_scale;
+            locus.locus_length *= step_scale;
+            let mut h = base.front_body_height;
+            while h <= 0.95 * length {
+                locus.front_body_height = h;
+                locus.rear_body_height = h;
+                let err = worst_ik_error(legs, &locus, 40);
+                if err < 5e-4 {
+                    return locus;
+                }
+                if err < best.0 {
+                    best = (err, locus);
+                }
+                h += 0.002;
+            }
+        }
+        best.1
+    }
+
+    /// Every length times `s`, the period times `sqrt(s)`.
+    pub fn scaled(&self, s: Real) -> Self {
+        let mut a = self.to_array();
+        for (i, v) in a.iter_mut().enumerate() {
+            match i {
+                10 => *v *= s.sqrt(),
+                7 | 11 => {}
+                _ => *v *= s,
+            }
+        }
+        Self::from_array(a)
+    }
+
+    /// The parameters in [`PARAM_NAMES`] order.
+    pub fn to_array(&self) -> [Real; 12] {
+        [
+            self.front_locus_height,
+            self.front_locus_x,
+            self.front_locus_y,
+            self.rear_locus_height,
+            self.rear_locus_x,
+            self.rear_locus_y,
+            self.locus_length,
+            self.locus_skew,
+            self.front_body_height,
+            self.rear_body_height,
+            self.period,
+            self.duty_factor,
+        ]
+    }
+
+    /// From the parameters in [`PARAM_NAMES`] order.
+    pub fn from_array(a: [Real; 12]) -> Self {
+        Self {
+            front_locus_height: a[0],
+            front_locus_x: a[1],
+            front_locus_y: a[2],
+            rear_locus_height: a[3],
+            rear_locus_x: a[4],
+            rear_locus_y: a[5],
+            locus_length: a[6],
+            locus_skew: a[7],
+            front_body_height: a[8],
+            rear_body_height: a[9],
+            period: a[10],
+            duty_factor: a[11],
+        }
+    }
+
+    /// Check the values make a gait (finite, heights and period positive, duty in (0, 1)).
+    pub fn validate(&self) -> Result<(), GaitError> {
+        let a = self.to_array();
+        for (i, v) in a.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(GaitError {
+                    name: PARAM_NAMES[i],
+                    value: *v,
+                    expected: "expected a finite number".into(),
+                });
+            }
+        }
+        for i in [0, 3] {
+            if a[i] < 0.0 {
+                return Err(GaitError {
+                    name: PARAM_NAMES[i],
+                    value: a[i],
+                    expected: "expected a swing height >= 0".into(),
+                });
+            }
+        }
+        for i in [8, 9, 10] {
+            if a[i] <= 0.0 {
+                return Err(GaitError {
+                    name: PARAM_NAMES[i],
+                    value: a[i],
+                    expected: "expected a positive value".into(),
+                });
+            }
+        }
+        if !(a[11] > 0.0 && a[11] < 1.0) {
+            return Err(GaitError {
+                name: PARAM_NAMES[11],
+                value: a[11],
+                expected: "expected a duty factor strictly between 0 and 1".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Search bounds for a robot with legs `leg_length_m` long: `(lower, upper)`, in
+    /// [`PARAM_NAMES`] order. Swing heights keep a floor of about 1 cm (scaled) so a search
+    /// cannot find a gait whose feet never lift and slide (aibo-gait.md).
+    pub fn bounds(leg_length_m: Real) -> ([Real; 12], [Real; 12]) {
+        let s = leg_length_m / AIBO_LEG_LENGTH_M;
+        let lower = [
+            0.01 * s,
+            -0.05 * s,
+            -0.02 * s,
+            0.01 * s,
+            -0.05 * s,
+            -0.02 * s,
+            0.0,
+            -0.5,
+            0.06 * s,
+            0.06 * s,
+            0.15 * s.sqrt(),
+            0.3,
+        ];
+        let upper = [
+            0.05 * s,
+            0.05 * s,
+            0.05 * s,
+            0.05 * s,
+            0.05 * s,
+            0.05 * s,
+            0.12 * s,
+            0.5,
+            0.125 * s,
+            0.125 * s,
+            1.5 * s.sqrt(),
+            0.9,
+        ];
+        (lower, upper)
+    }
+
+    /// The foot target of one leg at phase `phase` in [0, 1) (0 = touch-down at the front of
+    /// the locus), as (forward, outward, up) offsets from its hip.
+    pub fn foot_offset(&self, front: bool, phase: Real) -> Vector {
+        let (h, x0, y0, body) = if front {
+            (
+                self.front_locus_height,
+                self.front_locus_x,
+                self.front_locus_y,
+                self.front_body_height,
+            )
+        } else {
+            (
+                self.rear_locus_height,
+                self.rear_locus_x,
+                self.rear_locus_y,
+                self.rear_body_height,
+            )
+        };
+        let phase = phase.rem_euclid(1.0);
+        let beta = self.duty_factor;
+        let half = 0.5 * self.locus_length;
+        let (x, z) = if phase < beta {
+            // Stance: straight back along the ground at constant speed.
+            (half * (1.0 - 2.0 * phase / beta), 0.0)
+        } else {
+            // Swing: forward through the half-ellipse.
+            let s = (phase - beta) / (1.0 - beta);
+            let a = std::f32::consts::PI * s;
+            (-half * a.cos(), h * a.sin())
+        };
+        Vector::new(x0 + x, y0 + self.locus_skew * x, z - body)
+    }
+
+    /// Is a foot at `phase` in stance?
+    pub fn in_stance(&self, phase: Real) -> bool {
+        phase.rem_euclid(1.0) < self.duty_factor
+    }
+}
+
+/// The largest IK error over `samples` instants of one period of `locus` on `legs`, m.
+pub fn worst_ik_error(legs: &Legs, locus: &GaitLocus, samples: usize) -> Real {
+    let Ok(mut c) = GaitController::new(legs, *locus) else {
+        return Real::INFINITY;
+    };
+    for i in 0..=samples {
+        let _ = c.targets(locus.period * i as Real / samples as Real);
+    }
+    c.worst_ik_error_m()
+}
+
+/// Mean straight-leg (q = 0) hip-to-foot distance of the legs.
+pub fn leg_length(legs: &Legs) -> Real {
+    legs.legs
+        .iter()
+        .map(|l| l.chain.foot_position([0.0; 3]).distance(l.chain.hip()))
+        .sum::<Real>()
+        / 4.0
+}
+
+/// A [`GaitLocus`] driving a particular robot: loci -> IK -> 12 joint targets.
+#[derive(Clone, Debug)]
+pub struct GaitController {
+    locus: GaitLocus,
+    frame: BodyFrame,
+    iks: [LegIk; 4],
+    hips: [Vector; 4],
+    front: [bool; 4],
+    /// +1 for left legs, -1 for right: "outward" in the frame's left axis.
+    side: [Real; 4],
+    phase_offset: [Real; 4],
+    last: [[Real; 3]; 4],
+    /// Where IK starts at each episode: hips at 0, knees at mid-range, which picks the knee
+    /// branch the URDF's limits favour.
+    home: [[Real; 3]; 4],
+    worst_error_m: Real,
+}
+
+impl GaitController {
+    /// A controller for the legs found in a URDF.
+    pub fn new(legs: &Legs, locus: GaitLocus) -> Result<Self, GaitError> {
+        locus.validate()?;
+        let iks = legs.legs.clone().map(|l| LegIk::new(l.chain));
+        let hips = legs.legs.clone().map(|l| l.chain.hip());
+        let front = legs.legs.clone().map(|l| l.position.is_front());
+        let side = legs
+            .legs
+            .clone()
+            .map(|l| if l.position.is_left() { 1.0 } else { -1.0 });
+        let phase_offset = legs
+            .legs
+            .clone()
+            .map(|l| 0.5 * l.position.trot_pair() as Real);
+        let home = legs.legs.clone().map(|l| {
+            let lim = l.chain.limits;
+            l.chain.clamp([0.0, 0.0, 0.5 * (lim[2][0] + lim[2][1])])
+        });
+        let mut c = Self {
+            locus,
+            home,
+            frame: legs.frame,
+            iks,
+            hips,
+            front,
+            side,
+            phase_offset,
+            last: [[0.0; 3]; 4],
+            worst_error_m: 0.0,
+        };
+        c.reset();
+        Ok(c)
+    }
+
+    /// The gait.
+    pub fn locus(&self) -> &GaitLocus {
+        &self.locus
+    }
+
+    /// Forget the warm starts (call at every episode start).
+    pub fn reset(&mut self) {
+        self.last = self.home;
+        self.worst_error_m = 0.0;
+        let _ = self.targets(0.0);
+        self.worst_error_m = 0.0;
+    }
+
+    /// The foot target of leg `l` at time `t`, in the base frame.
+    pub fn foot_target(&self, l: usize, t: Real) -> Vector {
+        let phase = t / self.locus.period + self.phase_offset[l];
+        let o = self.locus.foot_offset(self.front[l], phase);
+        let body = Vector::new(o.x, self.side[l] * o.y, o.z);
+        self.hips[l] + self.frame.to_base(body)
+    }
+
+    /// Joint targets at time `t` (leg-major, [`kestrel_sim::urdf::LegPosition::ALL`] order).
+    pub fn targets(&mut self, t: Real) -> [Real; 12] {
+        let mut out = [0.0; 12];
+        for l in 0..4 {
+            let target = self.foot_target(l, t);
+            let sol = self.iks[l].solve(target, self.last[l]);
+            self.worst_error_m = self.worst_error_m.max(sol.error_m);
+            self.last[l] = sol.q;
+            out[3 * l..3 * l + 3].copy_from_slice(&sol.q);
+        }
+        out
+    }
+
+    /// Joint targets for an observation (open loop: only the time is used).
+    pub fn act(&mut self, obs: &QuadrupedObservation) -> [Real; 12] {
+        self.targets(obs.time)
+    }
+
+    /// The largest IK error since the last reset, m: how far the loci leave the workspace.
+    pub fn worst_ik_error_m(&self) -> Real {
+        self.worst_error_m
+    }
+}
