@@ -424,7 +424,10 @@ impl QuadrupedEnv {
         for l in 0..4 {
             if self.foot_in_contact(l) {
                 let shin = &self.sets.bodies[self.handles.shins[l]];
-                let p = shin.position().transform_point(self.handles.foot_local[l]);
+                // At the contact point, not the sphere's centre: a rolling foot does not slip.
+                let up = Vector::Z;
+                let r = self.robot.legs.legs[l].foot_radius;
+                let p = shin.position().transform_point(self.handles.foot_local[l]) - up * r;
                 let v = shin.velocity_at_point(p);
                 self.acc.slip_sum += (v.x * v.x + v.y * v.y).sqrt();
                 self.acc.slip_samples += 1;
@@ -486,6 +489,11 @@ impl Env for QuadrupedEnv {
         self.ground.clear();
         for c in self.config.terrain.colliders(seed, friction) {
             self.ground.push(self.sets.colliders.insert(c));
+        }
+        // The scenario's friction is the foot-ground friction: rapier averages the two
+        // colliders' coefficients by default, so give the robot's the same value.
+        for (_, c) in self.sets.colliders.iter_mut() {
+            c.set_friction(friction);
         }
 
         // Pose the robot: joints at the initial posture, feet just above the ground.

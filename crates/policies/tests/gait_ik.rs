@@ -1,0 +1,129 @@
+//! Leg IK from URDF chains: the foot reaches its target within 1 mm across the workspace.
+
+use kestrel_policies::gait::{GaitController, GaitLocus};
+use kestrel_policies::ik::LegIk;
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn robot(path: &str) -> QuadrupedRobot {
+    let config = QuadrupedConfig::default();
+    let mut c = config.clone();
+    // Corpus files carry placeholder or zero servo limits; IK does not care.
+    c.servo.effort_nm = Some(1.0);
+    c.servo.velocity_rad_s = Some(6.0);
+    QuadrupedRobot::load(path, &c).unwrap()
+}
+
+fn aibo() -> String {
+    format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn corpus(name: &str) -> String {
+    format!(
+        "{}/../../../shared/urdf-corpus/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+/// Targets are the feet of random configurations in the middle of the joint ranges, so they
+/// are reachable; IK starts from a different random configuration nearby.
+fn check_workspace(path: &str) {
+    let r = robot(path);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for leg in &r.legs.legs {
+        let ik = LegIk::new(leg.chain);
+        let mut worst = 0.0f32;
+        for _ in 0..500 {
+            let mut q = [0.0; 3];
+            let mut warm = [0.0; 3];
+            for k in 0..3 {
+                let [lo, hi] = leg.chain.limits[k];
+                let (lo, hi) = (lo.max(-1.5), hi.min(1.5));
+                let mid = 0.5 * (lo + hi);
+                let half = 0.4 * (hi - lo);
+                q[k] = mid + half * (rng.random::<f32>() * 2.0 - 1.0);
+                warm[k] = (q[k] + 0.3 * (rng.random::<f32>() * 2.0 - 1.0)).clamp(lo, hi);
+            }
+            let target = leg.chain.foot_position(q);
+            let sol = ik.solve(target, warm);
+            let reached = leg.chain.foot_position(sol.q).distance(target);
+            assert!((reached - sol.error_m).abs() < 1e-4);
+            worst = worst.max(reached);
+        }
+        assert!(worst < 1e-3, "{path} {:?}: worst {worst}", leg.position);
+    }
+}
+
+#[test]
+fn ik_reaches_targets_within_a_millimetre_on_aibo() {
+    check_workspace(&aibo());
+}
+
+#[test]
+fn ik_reaches_targets_within_a_millimetre_on_corpus_robots() {
+    check_workspace(&corpus("unitree_a1.urdf"));
+    check_workspace(&corpus("aibo_ers7_dkotfis.urdf"));
+}
+
+#[test]
+fn ik_solution_respects_joint_limits() {
+    let r = robot(&aibo());
+    let leg = &r.legs.legs[0];
+    let ik = LegIk::new(leg.chain);
+    // Far out of reach: the best effort stays within limits.
+    let sol = ik.solve(
+        leg.chain.hip() + rapier3d::math::Vector::new(0.0, 0.0, -1.0),
+        [0.0; 3],
+    );
+    for k in 0..3 {
+        assert!(
+            sol.q[k] >= leg.chain.limits[k][0] - 1e-6 && sol.q[k] <= leg.chain.limits[k][1] + 1e-6
+        );
+    }
+    assert!(sol.error_m > 0.5);
+}
+
+#[test]
+fn default_gait_is_within_the_workspace_of_each_robot() {
+    for path in [
+        aibo(),
+        corpus("aibo_ers7_dkotfis.urdf"),
+        corpus("unitree_a1.urdf"),
+        corpus("unitree_go2.urdf"),
+    ] {
+        let r = robot(&path);
+        let locus = GaitLocus::default_for(&r.legs);
+        let mut g = GaitController::new(&r.legs, locus).unwrap();
+        for i in 0..200 {
+            let t = locus.period * i as f32 / 100.0;
+            let q = g.targets(t);
+            for (l, leg) in r.legs.legs.iter().enumerate() {
+                let foot = leg
+                    .chain
+                    .foot_position([q[3 * l], q[3 * l + 1], q[3 * l + 2]]);
+                let err = foot.distance(g.foot_target(l, t));
+                assert!(err < 1e-3, "{path} leg {l} t {t}: {err}");
+            }
+        }
+    }
+}
+
+#[test]
+fn trot_pairs_are_half_a_period_apart() {
+    let r = robot(&aibo());
+    let locus = GaitLocus::default();
+    let g = GaitController::new(&r.legs, locus).unwrap();
+    // front_left (0) with rear_right (3); front_right (1) with rear_left (2).
+    for i in 0..50 {
+        let t = locus.period * i as f32 / 50.0;
+        let rel = |l: usize, t: f32| g.foot_target(l, t) - r.legs.legs[l].chain.hip();
+        let fl = rel(0, t);
+        let fr_later = rel(1, t + 0.5 * locus.period);
+        assert!((fl.z - fr_later.z).abs() < 1e-5 && (fl.x - fr_later.x).abs() < 1e-5);
+        let rr = rel(3, t);
+        let rl_later = rel(2, t + 0.5 * locus.period);
+        assert!((rr.z - rl_later.z).abs() < 1e-5);
+        assert!((fl.z - rr.z).abs() < 1e-5, "diagonal pair in phase");
+    }
+}
