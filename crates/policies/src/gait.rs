@@ -71,7 +71,7 @@ impl Default for GaitLocus {
             rear_locus_height: 0.015,
             rear_locus_x: 0.0,
             rear_locus_y: 0.01,
-            locus_length: 0.04,
+            locus_length: 0.035,
             locus_skew: 0.0,
             front_body_height: 0.105,
             rear_body_height: 0.105,

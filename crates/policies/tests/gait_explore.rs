@@ -146,3 +146,34 @@ fn hand_points() {
         );
     }
 }
+
+/// Cost of one rollout of the default gait (IK included), release build, one thread.
+#[test]
+#[ignore]
+fn rollout_cost() {
+    for iters in [2usize, 4] {
+        let c = QuadrupedConfig {
+            solver_iterations: iters,
+            ..config_from_env()
+        };
+        let mut env = QuadrupedEnv::from_urdf(aibo(), c.clone()).unwrap();
+        let _ = walk(&mut env, GaitLocus::default(), 0);
+        let n = 10;
+        let start = std::time::Instant::now();
+        let mut steps = 0;
+        let mut speed = 0.0;
+        for seed in 0..n {
+            let (m, _) = walk(&mut env, GaitLocus::default(), seed);
+            steps += m.steps * c.control_substeps;
+            speed += m.speed_m_s / n as f32;
+        }
+        let s = start.elapsed().as_secs_f64();
+        println!(
+            "iterations {iters}: {n} rollouts of {} s in {s:.3} s: {:.3} s/rollout, {:.0} physics steps/s (dt {}), mean speed {speed:.3} m/s",
+            c.episode_s,
+            s / n as f64,
+            steps as f64 / s,
+            c.dt
+        );
+    }
+}

@@ -362,6 +362,26 @@ impl QuadrupedEnv {
         })
     }
 
+    /// Whether the multibody's velocities and the base pose are finite and sane.
+    fn state_is_finite(&self) -> bool {
+        let base = self.sets.bodies[self.handles.base].position();
+        if !base.is_finite() || base.translation.length() > 1.0e4 {
+            return false;
+        }
+        self.sets
+            .multibodies
+            .get(self.handles.joints[0])
+            .is_none_or(|(mb, _)| {
+                mb.generalized_velocity()
+                    .iter()
+                    .all(|v| v.is_finite() && v.abs() < 1.0e6)
+                    && mb.links().all(|l| {
+                        let c = l.joint.coords();
+                        (0..6).all(|k| c[k].is_finite())
+                    })
+            })
+    }
+
     /// Set the motors' targets and the servo torque available at the current joint speeds.
     fn drive(&mut self, targets: &[Real; 12]) {
         let kp = self.config.kp;
@@ -378,7 +398,8 @@ impl QuadrupedEnv {
             };
             let q = link.joint.coords()[3];
             let target = if targets[i].is_finite() {
-                targets[i].clamp(s.limits[0], s.limits[1])
+                // max/min, not clamp: never panics, whatever the limits.
+                targets[i].max(s.limits[0]).min(s.limits[1])
             } else {
                 q
             };
@@ -389,6 +410,11 @@ impl QuadrupedEnv {
                 s.effort * (1.0 - v.abs() / s.velocity).clamp(0.0, 1.0)
             } else {
                 s.effort
+            };
+            let available = if available.is_finite() {
+                available
+            } else {
+                0.0
             };
             if torque.abs() > available {
                 self.acc.saturated += 1;
@@ -401,23 +427,35 @@ impl QuadrupedEnv {
         }
     }
 
-    fn physics_step(&mut self) {
+    /// One physics step; `false` if rapier panicked (a state it cannot handle, which the
+    /// finiteness checks did not foresee): the episode is then a diverged failure.
+    fn physics_step(&mut self) -> bool {
         let sets = &mut self.sets;
-        self.pipeline.step(
-            self.gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut sets.bodies,
-            &mut sets.colliders,
-            &mut sets.impulse_joints,
-            &mut sets.multibodies,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
+        let pipeline = &mut self.pipeline;
+        let (params, gravity) = (&self.params, self.gravity);
+        let islands = &mut self.islands;
+        let broad_phase = &mut self.broad_phase;
+        let narrow_phase = &mut self.narrow_phase;
+        let soft_bodies = &mut self.soft_bodies;
+        let ccd = &mut self.ccd;
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            pipeline.step(
+                gravity,
+                params,
+                islands,
+                broad_phase,
+                narrow_phase,
+                &mut sets.bodies,
+                &mut sets.colliders,
+                &mut sets.impulse_joints,
+                &mut sets.multibodies,
+                soft_bodies,
+                ccd,
+                &(),
+                &(),
+            );
+        }))
+        .is_ok()
     }
 
     fn record_slip(&mut self) {
@@ -543,11 +581,21 @@ impl Env for QuadrupedEnv {
             };
         }
         let (before, _, _, _) = self.torso();
+        let mut state_finite = true;
         for _ in 0..self.config.control_substeps {
+            // A non-finite state must not reach rapier again: its solver asserts on NaN.
+            if !self.state_is_finite() {
+                state_finite = false;
+                break;
+            }
             self.drive(action);
-            self.physics_step();
+            if !self.physics_step() {
+                state_finite = false;
+                break;
+            }
             self.record_slip();
         }
+        state_finite &= self.state_is_finite();
         self.time += self.config.control_dt();
         self.steps += 1;
         let (centre, rot, roll, pitch) = self.torso();

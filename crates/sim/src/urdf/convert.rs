@@ -26,12 +26,15 @@ impl Ctx<'_> {
     }
 
     fn finite(&self, element: &str, values: &[f64]) -> Result<(), UrdfError> {
-        if values.iter().all(|v| v.is_finite()) {
+        // Bounded too: a 1e30 offset is finite but overflows the simulation's f32 inertias.
+        if values.iter().all(|v| v.is_finite() && v.abs() < 1.0e6) {
             Ok(())
         } else {
             Err(self.invalid(
                 element,
-                format!("non-finite value in {values:?}; expected finite numbers"),
+                format!(
+                    "non-finite or huge value in {values:?}; expected finite numbers below 1e6"
+                ),
             ))
         }
     }

@@ -141,7 +141,7 @@ impl LegChain {
     pub fn clamp(&self, q: [Real; 3]) -> [Real; 3] {
         let mut out = q;
         for i in 0..3 {
-            out[i] = q[i].clamp(self.limits[i][0], self.limits[i][1]);
+            out[i] = q[i].max(self.limits[i][0]).min(self.limits[i][1]);
         }
         out
     }
