@@ -16,6 +16,7 @@ pub mod cli;
 pub mod commands;
 pub mod config;
 pub mod error;
+pub mod plots;
 pub mod replay;
 pub mod run_dir;
 pub mod tasks;
