@@ -29,7 +29,9 @@ const COLORS: [RGBColor; 5] = [
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     if !lo.is_finite() {
         return (-1.0, 1.0);
     }
@@ -94,7 +96,9 @@ pub fn stacked_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String
 }
 
 /// The hover evaluation episode: position error, attitude and the four controls over time.
-pub fn hover_flight_svg(rows: &[crate::tasks::hover::HoverTrajectoryRow]) -> Result<String, String> {
+pub fn hover_flight_svg(
+    rows: &[crate::tasks::hover::HoverTrajectoryRow],
+) -> Result<String, String> {
     let line = |label, f: &dyn Fn(&crate::tasks::hover::HoverTrajectoryRow) -> f64| Series {
         label,
         points: rows.iter().map(|r| (r.time_s, f(r))).collect(),
