@@ -187,9 +187,11 @@ impl QuadrupedEnv {
                 dofs[i] = mb.link(link).map_or(0, |l| l.assembly_id());
             }
         }
-        let mut params = IntegrationParameters::default();
-        params.dt = config.dt;
-        params.num_solver_iterations = config.solver_iterations;
+        let params = IntegrationParameters {
+            dt: config.dt,
+            num_solver_iterations: config.solver_iterations,
+            ..Default::default()
+        };
         let sets = template.clone();
         let mut env = Self {
             robot,
@@ -383,6 +385,8 @@ impl QuadrupedEnv {
     }
 
     /// Set the motors' targets and the servo torque available at the current joint speeds.
+    // Joint i indexes four parallel arrays (targets, servos, links, dofs).
+    #[allow(clippy::needless_range_loop)]
     fn drive(&mut self, targets: &[Real; 12]) {
         let kp = self.config.kp;
         let kd = self.config.kd;
@@ -599,7 +603,8 @@ impl Env for QuadrupedEnv {
         self.time += self.config.control_dt();
         self.steps += 1;
         let (centre, rot, roll, pitch) = self.torso();
-        let diverged = !(centre.is_finite() && rot.is_finite()) || centre.length() > 1.0e4;
+        let diverged =
+            !(state_finite && centre.is_finite() && rot.is_finite()) || centre.length() > 1.0e4;
         let tilt = roll.abs().max(pitch.abs());
         if tilt.is_finite() {
             self.acc.max_tilt = self.acc.max_tilt.max(tilt);

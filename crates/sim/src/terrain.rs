@@ -10,10 +10,11 @@ use rapier3d::math::{Pose, Real, Rotation, Vector};
 use rapier3d::parry::utils::Array2;
 
 /// What the robot walks on.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TerrainConfig {
-    /// An infinite flat plane at z = 0 (a large thin box).
+    /// A flat ground at z = 0 (a 100 m square slab).
+    #[default]
     Flat,
     /// A square patch of random bumps centred on the start, drawn from the scenario seed.
     Rough {
@@ -37,12 +38,6 @@ fn default_cell() -> Real {
 }
 fn default_size() -> Real {
     8.0
-}
-
-impl Default for TerrainConfig {
-    fn default() -> Self {
-        TerrainConfig::Flat
-    }
 }
 
 impl TerrainConfig {

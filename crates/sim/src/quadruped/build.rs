@@ -109,7 +109,7 @@ pub(crate) fn servos(
                 limits: leg.chain.limits[k],
             };
             let el = format!("joint \"{}\" > limit", j.name);
-            if !(s.effort > 0.0) {
+            if s.effort.is_nan() || s.effort <= 0.0 {
                 return Err(UrdfError::Unusable {
                     file: model.source.clone(),
                     message: format!(
@@ -118,7 +118,7 @@ pub(crate) fn servos(
                     ),
                 });
             }
-            if config.servo.enabled && !(s.velocity > 0.0) {
+            if config.servo.enabled && (s.velocity.is_nan() || s.velocity <= 0.0) {
                 return Err(UrdfError::Unusable {
                     file: model.source.clone(),
                     message: format!(

@@ -68,24 +68,22 @@ fn geometry(
             if size.0 == [0.0; 3] {
                 return Ok(None);
             }
-            positive(ctx, &size.0)?.then(|| Geometry::Box {
+            positive(ctx, &size.0)?.then_some(Geometry::Box {
                 half_extents: Vector::new(size[0] as Real, size[1] as Real, size[2] as Real) * 0.5,
             })
         }
-        urdf_rs::Geometry::Cylinder { radius, length } => {
-            positive(ctx, &[*radius, *length])?.then(|| Geometry::Cylinder {
+        urdf_rs::Geometry::Cylinder { radius, length } => positive(ctx, &[*radius, *length])?
+            .then_some(Geometry::Cylinder {
                 radius: *radius as Real,
                 half_length: *length as Real * 0.5,
-            })
-        }
-        urdf_rs::Geometry::Capsule { radius, length } => {
-            positive(ctx, &[*radius, *length])?.then(|| Geometry::Capsule {
+            }),
+        urdf_rs::Geometry::Capsule { radius, length } => positive(ctx, &[*radius, *length])?
+            .then_some(Geometry::Capsule {
                 radius: *radius as Real,
                 half_length: *length as Real * 0.5,
-            })
-        }
+            }),
         urdf_rs::Geometry::Sphere { radius } => {
-            positive(ctx, &[*radius])?.then(|| Geometry::Sphere {
+            positive(ctx, &[*radius])?.then_some(Geometry::Sphere {
                 radius: *radius as Real,
             })
         }
@@ -441,7 +439,7 @@ pub(crate) fn convert(
         root,
         warnings: ctx.warnings,
     };
-    if !(model.mass() > 0.0) {
+    if model.mass().is_nan() || model.mass() <= 0.0 {
         return Err(ctx_unusable(
             file,
             "the robot has no mass: no link has an <inertial> with a positive mass",

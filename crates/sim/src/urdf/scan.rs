@@ -161,29 +161,6 @@ pub(crate) fn prescan(file: &Path, text: &str) -> Result<(), UrdfError> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn names_joint_and_attribute() {
-        let text = r#"<robot name="r"><link name="a"/><joint name="imu_joint" type="fixed">
-            <origin rpy="$(optenv X 0 0 0)" xyz="0 0 0"/></joint></robot>"#;
-        let e = prescan(Path::new("x.urdf"), text).unwrap_err().to_string();
-        assert!(e.contains("joint \"imu_joint\" > origin"), "{e}");
-        assert!(e.contains("`rpy`"), "{e}");
-    }
-
-    #[test]
-    fn macro_has_no_links() {
-        let text = r#"<robot xmlns:xacro="x"><xacro:macro name="m" params="p">
-            <link name="${p}foot"/></xacro:macro></robot>"#;
-        let e = prescan(Path::new("m.urdf"), text).unwrap_err().to_string();
-        assert!(e.contains("no <link>"), "{e}");
-        assert!(e.contains("macro"), "{e}");
-    }
-}
-
 /// The document without its `<visual>` elements.
 ///
 /// Why: kestrel never draws, and third-party files carry malformed visuals (two `<origin>`
@@ -221,4 +198,27 @@ pub(crate) fn strip_visuals(text: &str) -> std::borrow::Cow<'_, str> {
     }
     out.push_str(rest);
     std::borrow::Cow::Owned(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_joint_and_attribute() {
+        let text = r#"<robot name="r"><link name="a"/><joint name="imu_joint" type="fixed">
+            <origin rpy="$(optenv X 0 0 0)" xyz="0 0 0"/></joint></robot>"#;
+        let e = prescan(Path::new("x.urdf"), text).unwrap_err().to_string();
+        assert!(e.contains("joint \"imu_joint\" > origin"), "{e}");
+        assert!(e.contains("`rpy`"), "{e}");
+    }
+
+    #[test]
+    fn macro_has_no_links() {
+        let text = r#"<robot xmlns:xacro="x"><xacro:macro name="m" params="p">
+            <link name="${p}foot"/></xacro:macro></robot>"#;
+        let e = prescan(Path::new("m.urdf"), text).unwrap_err().to_string();
+        assert!(e.contains("no <link>"), "{e}");
+        assert!(e.contains("macro"), "{e}");
+    }
 }
