@@ -14,19 +14,6 @@ fn ers7() -> String {
     )
 }
 
-/// The ERS-7 file's servo values are placeholders (1000 N m, 0.5 rad/s, damping 10000) and its
-/// inertias 1 kg m^2 on 0.1 kg links: walk it with recomputed inertias and stated servos.
-fn ers7_config() -> QuadrupedConfig {
-    let mut c = QuadrupedConfig {
-        recompute_inertia: true,
-        ..Default::default()
-    };
-    c.servo.effort_nm = Some(2.0);
-    c.servo.velocity_rad_s = Some(6.0);
-    c.servo.damping_nms = Some(0.02);
-    c
-}
-
 fn walk(
     path: &str,
     config: QuadrupedConfig,
@@ -60,8 +47,31 @@ fn default_gait_walks_forward_on_aibo() {
 
 #[test]
 fn default_gait_walks_forward_on_ers7() {
-    let m = walk(&ers7(), ers7_config(), None, 0);
+    // Its servo values (1000 N m, 0.5 rad/s, damping 10000) and inertias (1 kg m^2 on 0.1 kg
+    // links) are placeholders: the default config replaces them, with warnings.
+    let env = QuadrupedEnv::from_urdf(ers7(), QuadrupedConfig::default()).unwrap();
+    let w = env.warnings().join("\n");
+    assert!(w.contains("placeholder") && w.contains("recomputed"), "{w}");
+    let m = walk(&ers7(), QuadrupedConfig::default(), None, 0);
     println!("ers7: {m:?}");
     assert!(!m.fell, "{m:?}");
     assert!(m.speed_m_s > 0.03, "{m:?}");
+}
+
+#[test]
+fn default_gait_walks_on_rough_terrain() {
+    let config = QuadrupedConfig {
+        terrain: kestrel_sim::terrain::TerrainConfig::Rough {
+            amplitude_m: 0.01,
+            cell_m: 0.05,
+            size_m: 6.0,
+        },
+        ..Default::default()
+    };
+    for seed in 0..2 {
+        let m = walk(&aibo(), config.clone(), None, seed);
+        println!("aibo rough seed {seed}: {m:?}");
+        assert!(!m.fell, "{m:?}");
+        assert!(m.speed_m_s > 0.03, "{m:?}");
+    }
 }

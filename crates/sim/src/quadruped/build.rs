@@ -85,7 +85,15 @@ fn sim_groups(model: &RobotModel, legs: &Legs) -> (Vec<usize>, Vec<Pose>) {
     (group, pose)
 }
 
-/// The servos of the 12 leg joints, with config overrides, and warnings on placeholders.
+/// The 12 leg servos: the URDF's values, or the config's overrides, with placeholders
+/// replaced when `servo.replace_placeholders` is set (the default).
+///
+/// A placeholder is a value no walking robot's servo has: an effort of zero or over 100 times
+/// the torque that holding the whole robot on one straight leg needs, a speed under 1 rad/s,
+/// or damping that would absorb the whole torque below the speed limit. Its stand-in is the
+/// Aibo-class servo of `assets/aibo.urdf` (1.2 N m, 6 rad/s, 0.02 N m s/rad) scaled to the
+/// robot: torque with weight x leg length, speed with 1 / sqrt(leg length) (equal Froude
+/// number), damping as a tenth of torque / speed.
 pub(crate) fn servos(
     model: &RobotModel,
     legs: &Legs,
@@ -98,56 +106,77 @@ pub(crate) fn servos(
         damping: 0.0,
         limits: [0.0; 2],
     }; 12];
-    let weight = model.mass() * 9.81;
+    let mass = model.mass();
+    let leg_len = legs
+        .legs
+        .iter()
+        .map(|l| l.chain.foot_position([0.0; 3]).distance(l.chain.hip()))
+        .sum::<Real>()
+        / 4.0;
+    let effort_ref = 1.2 * (mass * leg_len) / (1.51 * 0.1301);
+    let velocity_ref = 6.0 * (0.1301 / leg_len.max(0.01)).sqrt();
+    let replace = config.servo.replace_placeholders;
+    let cfg = &config.servo;
     for (l, leg) in legs.legs.iter().enumerate() {
         for k in 0..3 {
             let j = &model.joints[leg.joints[k]];
-            let s = Servo {
-                effort: config.servo.effort_nm.unwrap_or(j.effort),
-                velocity: config.servo.velocity_rad_s.unwrap_or(j.velocity),
-                damping: config.servo.damping_nms.unwrap_or(j.damping),
+            let el = format!("joint \"{}\" > limit", j.name);
+            let mut effort = cfg.effort_nm.unwrap_or(j.effort);
+            if cfg.effort_nm.is_none()
+                && (effort.is_nan() || effort <= 0.0 || effort > 100.0 * mass * 9.81 * leg_len)
+            {
+                if !replace {
+                    return Err(UrdfError::Unusable {
+                        file: model.source.clone(),
+                        message: format!(
+                            "{el}: effort {effort} N m is not a servo's torque limit; set servo.effort_nm or servo.replace_placeholders"
+                        ),
+                    });
+                }
+                warnings.push(format!(
+                    "{el}: effort {effort} N m looks like a placeholder; {effort_ref:.3} N m (an Aibo-class servo scaled to this robot) stands in"
+                ));
+                effort = effort_ref;
+            }
+            let mut velocity = cfg.velocity_rad_s.unwrap_or(j.velocity);
+            if cfg.velocity_rad_s.is_none() && (velocity.is_nan() || velocity < 1.0) {
+                if !replace && config.servo.enabled {
+                    return Err(UrdfError::Unusable {
+                        file: model.source.clone(),
+                        message: format!(
+                            "{el}: velocity {velocity} rad/s is too slow to walk; set servo.velocity_rad_s or servo.replace_placeholders"
+                        ),
+                    });
+                }
+                if replace {
+                    warnings.push(format!(
+                        "{el}: velocity {velocity} rad/s looks like a placeholder; {velocity_ref:.2} rad/s stands in"
+                    ));
+                    velocity = velocity_ref;
+                }
+            }
+            let mut damping = cfg.damping_nms.unwrap_or(j.damping);
+            if cfg.damping_nms.is_none() && damping * velocity > effort {
+                let stand_in = 0.1 * effort / velocity;
+                if replace {
+                    warnings.push(format!(
+                        "joint \"{}\" > dynamics: damping {damping} N m s/rad absorbs the whole torque below the speed limit; {stand_in:.4} stands in",
+                        j.name
+                    ));
+                    damping = stand_in;
+                } else {
+                    warnings.push(format!(
+                        "joint \"{}\" > dynamics: damping {damping} N m s/rad absorbs the whole torque below the speed limit; a placeholder? (servo.damping_nms overrides it)",
+                        j.name
+                    ));
+                }
+            }
+            out[3 * l + k] = Servo {
+                effort,
+                velocity,
+                damping,
                 limits: leg.chain.limits[k],
             };
-            let el = format!("joint \"{}\" > limit", j.name);
-            if s.effort.is_nan() || s.effort <= 0.0 {
-                return Err(UrdfError::Unusable {
-                    file: model.source.clone(),
-                    message: format!(
-                        "{el}: effort {} N m: a leg joint needs a positive torque limit; set servo.effort_nm",
-                        s.effort
-                    ),
-                });
-            }
-            if config.servo.enabled && (s.velocity.is_nan() || s.velocity <= 0.0) {
-                return Err(UrdfError::Unusable {
-                    file: model.source.clone(),
-                    message: format!(
-                        "{el}: velocity {} rad/s: the servo model needs a positive speed limit; set servo.velocity_rad_s",
-                        s.velocity
-                    ),
-                });
-            }
-            // A leg of length L holding a quarter of the weight needs about m g L / 4.
-            let leg_len = leg.chain.foot_position([0.0; 3]).distance(leg.chain.hip());
-            if config.servo.effort_nm.is_none() && s.effort > 100.0 * weight * leg_len {
-                warnings.push(format!(
-                    "{el}: effort {} N m is over 100 times what holding the robot needs; a placeholder? (servo.effort_nm overrides it)",
-                    s.effort
-                ));
-            }
-            if config.servo.velocity_rad_s.is_none() && s.velocity < 1.0 {
-                warnings.push(format!(
-                    "{el}: velocity {} rad/s is too slow to walk; a placeholder? (servo.velocity_rad_s overrides it)",
-                    s.velocity
-                ));
-            }
-            if config.servo.damping_nms.is_none() && s.damping * s.velocity > s.effort {
-                warnings.push(format!(
-                    "joint \"{}\" > dynamics: damping {} N m s/rad absorbs the whole torque below the speed limit; a placeholder? (servo.damping_nms overrides it)",
-                    j.name, s.damping
-                ));
-            }
-            out[3 * l + k] = s;
         }
     }
     Ok(out)

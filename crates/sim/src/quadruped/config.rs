@@ -20,6 +20,10 @@ pub struct ServoConfig {
     pub velocity_rad_s: Option<Real>,
     /// Override of every leg joint's `<dynamics damping>`, N m s/rad.
     pub damping_nms: Option<Real>,
+    /// Replace placeholder URDF values (zero or absurd effort, speed under 1 rad/s, damping
+    /// that eats the whole torque) by an Aibo-class servo scaled to the robot, with a warning.
+    /// Off: such values are refused (or, for damping, kept with a warning).
+    pub replace_placeholders: bool,
 }
 
 impl Default for ServoConfig {
@@ -29,6 +33,7 @@ impl Default for ServoConfig {
             effort_nm: None,
             velocity_rad_s: None,
             damping_nms: None,
+            replace_placeholders: true,
         }
     }
 }
@@ -80,7 +85,8 @@ pub struct QuadrupedConfig {
     pub fall: FallConfig,
     /// Which way is forward on the robot's base link.
     pub forward: ForwardAxis,
-    /// Recompute implausible URDF inertias from collision geometry when loading.
+    /// Recompute implausible URDF inertias (placeholders such as 1 kg m^2 on a 0.1 kg link)
+    /// from the collision geometry when loading, with a warning each; plausible ones are kept.
     pub recompute_inertia: bool,
     /// Repair invalid URDF values (with warnings) instead of refusing the file.
     pub repair: bool,
@@ -101,7 +107,7 @@ impl Default for QuadrupedConfig {
             episode_s: 8.0,
             fall: FallConfig::default(),
             forward: ForwardAxis::Auto,
-            recompute_inertia: false,
+            recompute_inertia: true,
             repair: false,
         }
     }
