@@ -20,8 +20,12 @@ pub struct Cli {
 pub enum Command {
     /// Tune the helicopter hover controller.
     Hover(SearchArgs),
+    /// Tune the quadruped trot (Kohl & Stone's 12 gait parameters).
+    Gait(SearchArgs),
     /// Score saved parameters on held-out scenarios.
     Eval(EvalArgs),
+    /// Show what the loader makes of a URDF: links, joints, mass, legs, warnings.
+    Inspect(InspectArgs),
     /// Write a self-contained HTML page replaying a run's evaluation episode in 3D.
     Replay(ReplayArgs),
 }
@@ -81,4 +85,23 @@ pub struct EvalArgs {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Arguments of `kestrel inspect`.
+#[derive(Debug, Args)]
+pub struct InspectArgs {
+    /// The URDF file.
+    #[arg(value_name = "ROBOT.urdf")]
+    pub urdf: PathBuf,
+    /// Print the report as JSON: {name, links, joints, mass_kg, legs: [{name, joints, foot}],
+    /// warnings}.
+    #[arg(long)]
+    pub json: bool,
+    /// Repair invalid values (non-positive masses, non-physical inertias) with a warning
+    /// instead of refusing the file.
+    #[arg(long)]
+    pub repair: bool,
+    /// Recompute implausible inertias from the collision geometry.
+    #[arg(long)]
+    pub recompute_inertia: bool,
 }

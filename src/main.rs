@@ -11,7 +11,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Hover(args) => commands::hover::run(args),
+        Command::Gait(args) => commands::gait::run(args),
         Command::Eval(args) => commands::eval::run(args),
+        Command::Inspect(args) => commands::inspect::run(args),
         Command::Replay(args) => commands::replay::run(&args.run_dir, args.out.as_deref())
             .map(|page| println!("{}", page.display())),
     };

@@ -1,7 +1,9 @@
 //! One module per command; each turns validated arguments into a result.
 
 pub mod eval;
+pub mod gait;
 pub mod hover;
+pub mod inspect;
 pub mod replay;
 pub mod search;
 

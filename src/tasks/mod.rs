@@ -1,5 +1,6 @@
 //! The tasks kestrel searches: each a config, an objective and its metrics.
 
+pub mod gait;
 pub mod hover;
 
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,482 @@
+//! The gait task: Kohl & Stone's 12-parameter trot on a URDF quadruped; its config, its
+//! objective for the search, its held-out and robustness metrics.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use kestrel_optim::{Objective, Rollout, RolloutStatus, SearchConfig};
+use kestrel_policies::gait::{GaitController, GaitLocus, PARAM_NAMES, leg_length};
+use kestrel_sim::Env;
+use kestrel_sim::quadruped::{
+    EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation, QuadrupedRobot,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::config::{RunConfig, Task, resolve};
+use crate::error::InputError;
+use crate::tasks::hover::split_optim_error;
+
+/// `[robot]`: which quadruped.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitRobotSection {
+    /// The robot's URDF: four legs of three actuated joints are found in its tree.
+    pub urdf: PathBuf,
+}
+
+impl Default for GaitRobotSection {
+    fn default() -> Self {
+        Self {
+            urdf: PathBuf::from("assets/aibo.urdf"),
+        }
+    }
+}
+
+/// `[objective]`: how an episode is scored for the search.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitObjectiveSection {
+    /// Subtracted from the score of an episode that fell or diverged, m/s.
+    pub fall_penalty_m_s: f64,
+}
+
+impl Default for GaitObjectiveSection {
+    fn default() -> Self {
+        Self {
+            fall_penalty_m_s: 0.5,
+        }
+    }
+}
+
+/// `[eval]`: the held-out evaluation and the robustness sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitEvalSection {
+    /// Held-out episodes (terrain and friction seeds the search never saw).
+    pub episodes: usize,
+    /// Held-out episodes per setting of the robustness sweep (0 skips the sweep).
+    pub robustness_episodes: usize,
+}
+
+impl Default for GaitEvalSection {
+    fn default() -> Self {
+        Self {
+            episodes: 10,
+            robustness_episodes: 5,
+        }
+    }
+}
+
+/// A whole `kestrel gait` config (`configs/gait.toml`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaitRunConfig {
+    /// Must be `"gait"`.
+    pub task: Task,
+    /// The robot.
+    #[serde(default)]
+    pub robot: GaitRobotSection,
+    /// The simulation: time step, solver, motors and servo model, ground, falls.
+    #[serde(default)]
+    pub env: QuadrupedConfig,
+    /// Initial gait parameters by name; any not given take the robot's default gait (a
+    /// deliberately slow trot scaled to its legs).
+    #[serde(default)]
+    pub initial: BTreeMap<String, f64>,
+    /// How episodes are scored.
+    #[serde(default)]
+    pub objective: GaitObjectiveSection,
+    /// The search.
+    #[serde(default)]
+    pub search: SearchConfig,
+    /// The held-out evaluation.
+    #[serde(default)]
+    pub eval: GaitEvalSection,
+}
+
+impl RunConfig for GaitRunConfig {
+    const TASK: Task = Task::Gait;
+
+    fn task(&self) -> Task {
+        self.task
+    }
+
+    fn resolve_paths(&mut self, base: &Path, is_overridden: &dyn Fn(&str) -> bool) {
+        resolve(&mut self.robot.urdf, "robot.urdf", base, is_overridden);
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
+        self.env
+            .validate()
+            .map_err(|e| (format!("env.{}", e.key), e.message))?;
+        for (name, v) in &self.initial {
+            if !PARAM_NAMES.contains(&name.as_str()) {
+                return Err((
+                    format!("initial.{name}"),
+                    format!("is not a gait parameter (expected one of {PARAM_NAMES:?})"),
+                ));
+            }
+            if !v.is_finite() {
+                return Err((format!("initial.{name}"), "must be a finite number".into()));
+            }
+        }
+        let p = self.objective.fall_penalty_m_s;
+        if !(p.is_finite() && p >= 0.0) {
+            return Err((
+                "objective.fall_penalty_m_s".into(),
+                format!("must be >= 0 (got {p})"),
+            ));
+        }
+        self.search.validate_for(12).map_err(split_optim_error)?;
+        if self.eval.episodes == 0 {
+            return Err(("eval.episodes".into(), "must be >= 1".into()));
+        }
+        Ok(())
+    }
+}
+
+impl GaitRunConfig {
+    /// Loads the robot and builds the task.
+    pub fn task_instance(&self) -> Result<GaitTask, InputError> {
+        let robot = QuadrupedRobot::load(&self.robot.urdf, &self.env)
+            .map_err(|e| InputError::new(format!("{e} (key `robot.urdf`)")))?;
+        Ok(GaitTask {
+            robot,
+            env: self.env.clone(),
+            fall_penalty_m_s: self.objective.fall_penalty_m_s,
+        })
+    }
+}
+
+/// Each gait parameter's search scale: the unit of perturbations and steps (metres for
+/// lengths, seconds for the period), for an Aibo-sized robot scaled to `leg_length_m`.
+pub fn gait_scale(leg_length_m: f64) -> Vec<f64> {
+    let s = leg_length_m / f64::from(kestrel_policies::gait::AIBO_LEG_LENGTH_M);
+    vec![
+        0.004 * s,
+        0.008 * s,
+        0.004 * s,
+        0.004 * s,
+        0.008 * s,
+        0.004 * s,
+        0.008 * s,
+        0.05,
+        0.004 * s,
+        0.004 * s,
+        0.02 * s.sqrt(),
+        0.03,
+    ]
+}
+
+/// The gait task: a [`GaitLocus`] trotting the robot, scored by forward speed.
+pub struct GaitTask {
+    robot: QuadrupedRobot,
+    env: QuadrupedConfig,
+    fall_penalty_m_s: f64,
+}
+
+/// What one gait episode did, or why it could not run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GaitEpisode {
+    /// It ran.
+    Ran(EpisodeMetrics),
+    /// The parameters are not a valid gait (IK out of reach, bounds): scored as a fall.
+    Invalid(String),
+}
+
+impl GaitTask {
+    /// The robot.
+    pub fn robot(&self) -> &QuadrupedRobot {
+        &self.robot
+    }
+
+    /// The simulation settings.
+    pub fn env_config(&self) -> &QuadrupedConfig {
+        &self.env
+    }
+
+    /// The same task under other simulation settings (for robustness sweeps).
+    pub fn with_env(&self, env: QuadrupedConfig) -> Self {
+        Self {
+            robot: self.robot.clone(),
+            env,
+            fall_penalty_m_s: self.fall_penalty_m_s,
+        }
+    }
+
+    /// The robot's default initial gait.
+    pub fn default_params(&self) -> Vec<f64> {
+        GaitLocus::default_for(&self.robot.legs)
+            .to_array()
+            .iter()
+            .map(|&v| f64::from(v))
+            .collect()
+    }
+
+    /// The initial parameters: the default gait with `overrides` applied by name.
+    pub fn initial_params(&self, overrides: &BTreeMap<String, f64>) -> Vec<f64> {
+        PARAM_NAMES
+            .iter()
+            .zip(self.default_params())
+            .map(|(name, default)| overrides.get(*name).copied().unwrap_or(default))
+            .collect()
+    }
+
+    /// The robot's leg length, m.
+    pub fn leg_length_m(&self) -> f64 {
+        f64::from(leg_length(&self.robot.legs))
+    }
+
+    /// Search bounds (lower, upper).
+    pub fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let (lo, hi) = GaitLocus::bounds(leg_length(&self.robot.legs));
+        (
+            lo.iter().map(|&v| f64::from(v)).collect(),
+            hi.iter().map(|&v| f64::from(v)).collect(),
+        )
+    }
+
+    /// The controller for `params`, or why they are not a valid gait.
+    pub fn controller(&self, params: &[f64]) -> Result<GaitController, String> {
+        let mut a = [0.0; 12];
+        for (dst, src) in a.iter_mut().zip(params) {
+            *dst = *src as f32;
+        }
+        let locus = GaitLocus::from_array(a);
+        locus.validate().map_err(|e| e.to_string())?;
+        GaitController::new(&self.robot.legs, locus).map_err(|e| e.to_string())
+    }
+
+    /// A fresh environment for this task.
+    pub fn env(&self) -> QuadrupedEnv {
+        QuadrupedEnv::new(self.robot.clone(), self.env.clone())
+            .expect("the config was validated when the robot loaded")
+    }
+
+    /// Runs one episode of `params` on scenario `seed`, calling `record` after every
+    /// control step.
+    pub fn episode(
+        &self,
+        params: &[f64],
+        seed: u64,
+        mut record: impl FnMut(&QuadrupedObservation, &[f32; 12]),
+    ) -> GaitEpisode {
+        let mut controller = match self.controller(params) {
+            Ok(c) => c,
+            Err(message) => return GaitEpisode::Invalid(message),
+        };
+        let mut env = self.env();
+        let mut obs = env.reset(seed);
+        loop {
+            let action = controller.act(&obs);
+            let step = env.step(&action);
+            record(&step.observation, &action);
+            obs = step.observation;
+            if step.terminated || step.truncated {
+                return GaitEpisode::Ran(env.metrics());
+            }
+        }
+    }
+
+    /// The search's score of an episode: forward distance over the full episode time
+    /// (so a fall also loses the distance it did not walk), minus the fall penalty.
+    pub fn episode_score(&self, episode: &GaitEpisode) -> f64 {
+        match episode {
+            GaitEpisode::Ran(m) => {
+                let speed = f64::from(m.distance_m) / f64::from(self.env.episode_s);
+                if m.fell {
+                    speed - self.fall_penalty_m_s
+                } else {
+                    speed
+                }
+            }
+            GaitEpisode::Invalid(_) => -self.fall_penalty_m_s,
+        }
+    }
+}
+
+impl Objective for GaitTask {
+    fn dim(&self) -> usize {
+        12
+    }
+
+    fn rollout(&self, params: &[f64], scenario_seed: u64) -> Rollout {
+        let episode = self.episode(params, scenario_seed, |_, _| {});
+        let episode_return = self.episode_score(&episode);
+        let (status, steps) = match &episode {
+            GaitEpisode::Ran(m) if m.diverged => (RolloutStatus::Diverged, m.steps),
+            GaitEpisode::Ran(m) if m.fell => (RolloutStatus::Terminated, m.steps),
+            GaitEpisode::Ran(m) => (RolloutStatus::Completed, m.steps),
+            GaitEpisode::Invalid(_) => (RolloutStatus::Terminated, 0),
+        };
+        Rollout {
+            episode_return,
+            status,
+            steps: steps as u64,
+        }
+    }
+}
+
+/// The held-out metrics of one gait.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GaitScore {
+    /// Mean search score (speed over the full episode, minus fall penalties), m/s.
+    pub objective: f64,
+    /// Mean forward speed over the episodes, m/s.
+    pub speed_m_s: f64,
+    /// Episodes that fell (or diverged, or were not a valid gait).
+    pub falls: u32,
+    /// Mean foot slip while in contact, m/s.
+    pub foot_slip_m_s: f64,
+    /// Largest torso tilt seen, degrees.
+    pub max_tilt_deg: f64,
+}
+
+/// Scores `params` on `seeds`, in parallel on `pool`, reduced in seed order.
+pub fn score(
+    task: &GaitTask,
+    params: &[f64],
+    seeds: &[u64],
+    pool: &rayon::ThreadPool,
+) -> GaitScore {
+    use rayon::prelude::*;
+    let episodes: Vec<GaitEpisode> = pool.install(|| {
+        seeds
+            .par_iter()
+            .map(|&s| task.episode(params, s, |_, _| {}))
+            .collect()
+    });
+    let n = episodes.len().max(1) as f64;
+    let mut out = GaitScore {
+        objective: 0.0,
+        speed_m_s: 0.0,
+        falls: 0,
+        foot_slip_m_s: 0.0,
+        max_tilt_deg: 0.0,
+    };
+    for e in &episodes {
+        out.objective += task.episode_score(e) / n;
+        match e {
+            GaitEpisode::Ran(m) => {
+                out.speed_m_s += f64::from(m.speed_m_s) / n;
+                out.foot_slip_m_s += f64::from(m.foot_slip_m_s) / n;
+                out.max_tilt_deg = out.max_tilt_deg.max(f64::from(m.max_tilt_deg));
+                out.falls += u32::from(m.fell);
+            }
+            GaitEpisode::Invalid(_) => out.falls += 1,
+        }
+    }
+    out
+}
+
+/// One setting of the robustness sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobustnessRow {
+    /// What was changed from the config, e.g. `dt=0.0025`.
+    pub setting: String,
+    /// Mean forward speed, m/s.
+    pub speed_m_s: f64,
+    /// Episodes that fell.
+    pub falls: u32,
+}
+
+/// The simulator settings the final gait must hold across: dt 0.0025 and 0.005 (control
+/// period kept), solver iterations 2 and 4, friction 0.6 and 1.0.
+pub fn robustness_settings(base: &QuadrupedConfig) -> Vec<(String, QuadrupedConfig)> {
+    let control_period = base.dt * base.control_substeps as f32;
+    let mut out = Vec::new();
+    for dt in [0.0025f32, 0.005] {
+        let mut c = base.clone();
+        c.dt = dt;
+        c.control_substeps = ((control_period / dt).round() as usize).max(1);
+        out.push((format!("dt={dt}"), c));
+    }
+    for iterations in [2usize, 4] {
+        let mut c = base.clone();
+        c.solver_iterations = iterations;
+        out.push((format!("solver_iterations={iterations}"), c));
+    }
+    for friction in [0.6f32, 1.0] {
+        let mut c = base.clone();
+        c.friction = [friction, friction];
+        out.push((format!("friction={friction}"), c));
+    }
+    out
+}
+
+/// Runs the robustness sweep of `params` on `seeds`.
+pub fn robustness(
+    task: &GaitTask,
+    params: &[f64],
+    seeds: &[u64],
+    pool: &rayon::ThreadPool,
+) -> Vec<RobustnessRow> {
+    robustness_settings(task.env_config())
+        .into_iter()
+        .map(|(setting, env)| {
+            let s = score(&task.with_env(env), params, seeds, pool);
+            RobustnessRow {
+                setting,
+                speed_m_s: s.speed_m_s,
+                falls: s.falls,
+            }
+        })
+        .collect()
+}
+
+/// One control step of a recorded gait episode.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GaitTrajectoryRow {
+    /// Time, s.
+    pub time_s: f32,
+    /// Torso position, world, m.
+    pub x_m: f32,
+    /// See `x_m`.
+    pub y_m: f32,
+    /// See `x_m`.
+    pub z_m: f32,
+    /// Torso roll, degrees.
+    pub roll_deg: f32,
+    /// Torso pitch, degrees.
+    pub pitch_deg: f32,
+    /// Torso world velocity along x, m/s.
+    pub vx_m_s: f32,
+    /// Foot contacts (1 = touching), legs in front-left, front-right, rear-left, rear-right
+    /// order.
+    pub contact_fl: u8,
+    /// See `contact_fl`.
+    pub contact_fr: u8,
+    /// See `contact_fl`.
+    pub contact_rl: u8,
+    /// See `contact_fl`.
+    pub contact_rr: u8,
+}
+
+impl GaitTrajectoryRow {
+    /// The row for an observation.
+    pub fn from_observation(o: &QuadrupedObservation) -> Self {
+        let [x, y, z] = o.torso_position;
+        Self {
+            time_s: o.time,
+            x_m: x,
+            y_m: y,
+            z_m: z,
+            roll_deg: o.roll_pitch[0].to_degrees(),
+            pitch_deg: o.roll_pitch[1].to_degrees(),
+            vx_m_s: o.torso_linvel[0],
+            contact_fl: u8::from(o.foot_contacts[0]),
+            contact_fr: u8::from(o.foot_contacts[1]),
+            contact_rl: u8::from(o.foot_contacts[2]),
+            contact_rr: u8::from(o.foot_contacts[3]),
+        }
+    }
+}
+
+/// Parameters as (name, value) pairs, in parameter order.
+pub fn named_params(params: &[f64]) -> Vec<(&'static str, f64)> {
+    PARAM_NAMES
+        .iter()
+        .copied()
+        .zip(params.iter().copied())
+        .collect()
+}
