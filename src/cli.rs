@@ -27,19 +27,23 @@ pub enum Command {
 /// Arguments of a search command (`hover`, `gait`).
 #[derive(Debug, Args)]
 pub struct SearchArgs {
-    /// The task config (TOML).
-    #[arg(long, value_name = "FILE")]
-    pub config: PathBuf,
+    /// The task config (TOML). With --resume, optional: if given, it must match the run's.
+    #[arg(long, value_name = "FILE", required_unless_present = "resume")]
+    pub config: Option<PathBuf>,
     /// Run directory to write (default: runs/<task>-<UTC time>).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Continue the unfinished run in DIR from its checkpoint (after Ctrl-C, SIGTERM or a
+    /// crash); ends exactly as the uninterrupted run would have.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "force"])]
+    pub resume: Option<PathBuf>,
     /// Override a config key by its dotted path; VALUE is parsed as TOML.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<Override>,
     /// Worker threads for rollouts (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
-    /// Overwrite a completed run in --out.
+    /// Overwrite a completed or unfinished run in --out.
     #[arg(long)]
     pub force: bool,
     /// Print nothing but errors.

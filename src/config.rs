@@ -94,10 +94,17 @@ pub trait RunConfig: DeserializeOwned + Serialize {
     fn validate(&self) -> Result<(), (String, String)>;
 }
 
-/// Resolves `path` (from config key `key`) against `base` unless it was overridden.
+/// Resolves `path` (from config key `key`) against `base`, or against the current directory
+/// if it was overridden, into an absolute path: a resumed run must find the same file from
+/// wherever it is started.
 pub fn resolve(path: &mut PathBuf, key: &str, base: &Path, is_overridden: &dyn Fn(&str) -> bool) {
     if path.is_relative() && !is_overridden(key) {
         *path = base.join(&*path);
+    }
+    // Canonical where the file exists (no `configs/../`); a missing file keeps its absolute
+    // spelling for the error message. Only an empty path stays as it is.
+    if let Ok(absolute) = std::fs::canonicalize(&*path).or_else(|_| std::path::absolute(&*path)) {
+        *path = absolute;
     }
 }
 
@@ -145,11 +152,21 @@ fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, InputE
         let key = e.path().to_string();
         let inner = e.into_inner();
         InputError::new(format!(
-            "{}: key `{key}`: {}",
+            "{}: {}{}",
             located(&inner),
+            key_prefix(&key),
             inner.message()
         ))
     })
+}
+
+/// "key `KEY`: " for an error at `KEY`, nothing at the top level (serde_path_to_error's ".").
+fn key_prefix(key: &str) -> String {
+    if key == "." {
+        String::new()
+    } else {
+        format!("key `{key}`: ")
+    }
 }
 
 /// Sets dotted `key` in `table` to `value`, creating tables on the way.
@@ -171,9 +188,102 @@ fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(),
     unreachable!("split always yields at least one part")
 }
 
+/// Where a loaded config came from: its file's text and the keys `--set` replaced, so that
+/// a mistake found after loading (a URDF that does not exist, a run that cannot resume) can
+/// be reported at its line and column too.
+#[derive(Clone, Debug)]
+pub struct ConfigSource {
+    path: PathBuf,
+    text: String,
+    overridden: Vec<String>,
+}
+
+impl ConfigSource {
+    /// The config file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Whether `key` (dotted, possibly with `[i]` indices) was set, or lies inside a table
+    /// set, by `--set`.
+    pub fn is_overridden(&self, key: &str) -> bool {
+        self.overridden.iter().any(|o| covers(o, key))
+    }
+
+    /// Where `key`'s value came from: `--set`, `FILE:LINE:COLUMN` of its value, or `FILE`
+    /// when the key is absent from the file (its default was used).
+    pub fn origin(&self, key: &str) -> String {
+        if self.is_overridden(key) {
+            return "--set".to_owned();
+        }
+        match locate(&self.text, key) {
+            Some(offset) => {
+                let (line, col) = line_col(&self.text, offset);
+                format!("{}:{line}:{col}", self.path.display())
+            }
+            None => self.path.display().to_string(),
+        }
+    }
+
+    /// The input error for `key`: `ORIGIN: key `KEY` EXPECTED`.
+    pub fn error(&self, key: &str, expected: &str) -> InputError {
+        InputError::new(format!("{}: key `{key}` {expected}", self.origin(key)))
+    }
+}
+
+/// Whether override key `set` covers config key `key` (equal, or a table above it).
+fn covers(set: &str, key: &str) -> bool {
+    key == set
+        || key
+            .strip_prefix(set)
+            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+}
+
+/// Byte offset of the value of dotted `key` (parts may end in `[i]` array indices) in TOML
+/// `text`, if the text is valid and holds the key.
+fn locate(text: &str, key: &str) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let mut table: &DeTable<'_> = root.get_ref();
+    let mut found: Option<&toml::Spanned<DeValue<'_>>> = None;
+    for part in key.split('.') {
+        let (name, indices) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if let Some(value) = found {
+            table = match value.get_ref() {
+                DeValue::Table(t) => t,
+                _ => return None,
+            };
+        }
+        let mut value = table
+            .iter()
+            .find(|(k, _)| k.get_ref().as_ref() == name)
+            .map(|(_, v)| v)?;
+        for index in indices.split('[').skip(1) {
+            let i: usize = index.strip_suffix(']')?.parse().ok()?;
+            value = match value.get_ref() {
+                DeValue::Array(items) => items.get(i)?,
+                _ => return None,
+            };
+        }
+        found = Some(value);
+    }
+    found.map(|v| v.span().start)
+}
+
 /// Loads the config of type `T` from `path` with `overrides` applied, resolved and
 /// validated.
 pub fn load<T: RunConfig>(path: &Path, overrides: &[Override]) -> Result<T, InputError> {
+    load_with_source(path, overrides).map(|(config, _)| config)
+}
+
+/// [`load`], also returning the [`ConfigSource`] for locating later errors.
+pub fn load_with_source<T: RunConfig>(
+    path: &Path,
+    overrides: &[Override],
+) -> Result<(T, ConfigSource), InputError> {
     let text = read(path)?;
     let file = path.display();
     // Parse the file alone first: its mistakes get line and column.
@@ -188,34 +298,44 @@ pub fn load<T: RunConfig>(path: &Path, overrides: &[Override]) -> Result<T, Inpu
         }
         config = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
             let key = e.path().to_string();
-            let origin = if overrides.iter().any(|o| key.starts_with(&o.key)) {
+            // The override may name the key, a table above it, or a key below it
+            // (`--set search.eps.x=1` makes `search.eps` a table).
+            let by_override = overrides
+                .iter()
+                .any(|o| covers(&o.key, &key) || covers(&key, &o.key));
+            let origin = if by_override {
                 format!("--set {key}")
             } else {
-                format!("{file} (with --set overrides): key `{key}`")
+                format!("{file} (with --set overrides): {}", key_prefix(&key))
             };
-            InputError::new(format!("{origin}: {}", e.into_inner()))
+            InputError::new(format!(
+                "{}: {}",
+                origin.trim_end_matches([':', ' ']),
+                e.into_inner().message()
+            ))
         })?;
     }
+    let source = ConfigSource {
+        path: path.to_owned(),
+        text,
+        overridden: overrides.iter().map(|o| o.key.clone()).collect(),
+    };
     if config.task() != T::TASK {
         return Err(InputError::new(format!(
-            "{file}: key `task` is \"{}\" but this command runs \"{}\": run `kestrel {}` with \
+            "{}: key `task` is \"{}\" but this command runs \"{}\": run `kestrel {}` with \
              this config",
+            source.origin("task"),
             config.task().name(),
             T::TASK.name(),
             config.task().name()
         )));
     }
     let base = path.parent().unwrap_or(Path::new("."));
-    config.resolve_paths(base, &|key| overrides.iter().any(|o| o.key == key));
-    config.validate().map_err(|(key, expected)| {
-        let origin = if overrides.iter().any(|o| o.key == key) {
-            "--set".to_owned()
-        } else {
-            file.to_string()
-        };
-        InputError::new(format!("{origin}: key `{key}` {expected}"))
-    })?;
-    Ok(config)
+    config.resolve_paths(base, &|key| source.is_overridden(key));
+    config
+        .validate()
+        .map_err(|(key, expected)| source.error(&key, &expected))?;
+    Ok((config, source))
 }
 
 #[cfg(test)]
@@ -240,6 +360,27 @@ mod tests {
         set_key(&mut t, "a.b.c", toml::Value::Integer(1)).unwrap();
         assert_eq!(t["a"]["b"]["c"].as_integer(), Some(1));
         assert!(set_key(&mut t, "a.b.c.d", toml::Value::Integer(1)).is_err());
+    }
+
+    #[test]
+    fn values_are_located_by_dotted_key() {
+        let text = "task = \"hover\"\n[search]\neps = 0\n[env]\ntarget_m = [0, 1, 2]\n\
+                    gusts = { scale = -1 }\n";
+        let at = |key| locate(text, key).map(|o| line_col(text, o));
+        assert_eq!(at("search.eps"), Some((3, 7)));
+        assert_eq!(at("env.target_m[2]"), Some((5, 19)));
+        assert_eq!(at("env.gusts.scale"), Some((6, 19)));
+        assert_eq!(at("search.seed"), None);
+        assert_eq!(at("env.target_m[9]"), None);
+        assert_eq!(at("task.x"), None);
+    }
+
+    #[test]
+    fn overrides_cover_their_subkeys_only() {
+        assert!(covers("env.gusts", "env.gusts.scale"));
+        assert!(covers("env.target_m", "env.target_m[1]"));
+        assert!(covers("search.eps", "search.eps"));
+        assert!(!covers("search.eps", "search.eps2"));
     }
 
     #[test]

@@ -12,9 +12,11 @@ pub use kestrel_optim as optim;
 pub use kestrel_policies as policies;
 pub use kestrel_sim as sim;
 
+pub mod checkpoint;
 pub mod cli;
 pub mod commands;
 pub mod config;
 pub mod error;
+pub mod interrupt;
 pub mod run_dir;
 pub mod tasks;

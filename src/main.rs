@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use kestrel::cli::{Cli, Command};
 use kestrel::commands;
-use kestrel::error::{InputError, exit};
+use kestrel::error::{InputError, exit, exit_code};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -16,13 +16,16 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::from(exit::OK),
         Err(e) => {
-            if let Some(input) = e.downcast_ref::<InputError>() {
-                eprintln!("error: {input}");
-                ExitCode::from(exit::INPUT)
+            // Input errors and interruptions carry a complete message; anything else gets
+            // its chain of causes.
+            if e.downcast_ref::<InputError>().is_some()
+                || e.downcast_ref::<kestrel::error::Interrupted>().is_some()
+            {
+                eprintln!("error: {e}");
             } else {
                 eprintln!("error: {e:#}");
-                ExitCode::from(exit::FAILURE)
             }
+            ExitCode::from(exit_code(&e))
         }
     }
 }

@@ -1,9 +1,12 @@
-//! The run directory a search writes: summary.json, history.csv, params.toml, curve.svg,
-//! trajectory.csv.
+//! The run directory a search writes: config.toml and checkpoint.toml from the start,
+//! history.csv after every iteration, then params.toml, curve.svg, trajectory.csv and, last,
+//! summary.json.
 //!
 //! Every file is written to a temporary name and renamed into place, so a reader (or a run
 //! killed mid-write) never sees half a file. summary.json is written last: its presence
-//! marks a completed run, which a new run refuses to overwrite unless forced.
+//! marks a completed run, which a new run refuses to overwrite unless forced. A directory
+//! with checkpoint.toml and no summary.json holds an unfinished run, resumable with
+//! `--resume`; a new run refuses it too unless forced.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -23,13 +26,31 @@ pub const PARAMS: &str = "params.toml";
 pub const CURVE: &str = "curve.svg";
 /// See [`SUMMARY`].
 pub const TRAJECTORY: &str = "trajectory.csv";
+/// The resolved config the run uses, written when it starts.
+pub const CONFIG: &str = "config.toml";
+/// The resumable state, rewritten after every iteration (see [`crate::checkpoint`]).
+pub const CHECKPOINT: &str = "checkpoint.toml";
 
-/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = path.with_extension(format!(
+/// Every file a run writes. `--force` removes these (and their temporary names) and nothing
+/// else: a run directory may hold the user's own files.
+pub const RUN_FILES: [&str; 7] = [
+    SUMMARY, CHECKPOINT, HISTORY, PARAMS, CURVE, TRAJECTORY, CONFIG,
+];
+
+/// The temporary name [`write_atomic`] writes `path` under before renaming it.
+pub fn temporary_name(path: &Path) -> PathBuf {
+    path.with_extension(format!(
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
+    ))
+}
+
+/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
+///
+/// The data is synced before the rename, so that after a crash of the whole machine the
+/// name never points at an empty file; a killed process needs only the rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = temporary_name(path);
     {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -46,21 +67,67 @@ pub fn default_dir(task: &str) -> PathBuf {
     PathBuf::from("runs").join(format!("{task}-{stamp}"))
 }
 
-/// Creates `dir` for a new run; refuses a directory holding a completed run unless `force`.
-pub fn prepare(dir: &Path, force: bool) -> Result<(), InputError> {
-    if dir.join(SUMMARY).exists() && !force {
-        return Err(InputError::new(format!(
-            "{}: holds a completed run ({SUMMARY} exists); choose another --out or pass --force \
-             to overwrite it",
-            dir.display()
-        )));
+/// What a directory holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DirState {
+    /// No run: absent, empty, or only other files.
+    Empty,
+    /// An unfinished run: a checkpoint and no summary.
+    Unfinished,
+    /// A completed run: summary.json.
+    Completed,
+}
+
+/// What `dir` holds.
+pub fn state(dir: &Path) -> DirState {
+    if dir.join(SUMMARY).exists() {
+        DirState::Completed
+    } else if dir.join(CHECKPOINT).exists() {
+        DirState::Unfinished
+    } else {
+        DirState::Empty
     }
-    std::fs::create_dir_all(dir).map_err(|e| {
-        InputError::new(format!(
-            "{}: cannot create run directory: {e}",
-            dir.display()
-        ))
-    })
+}
+
+/// Creates `dir` for a new run. A directory holding a completed or an unfinished run is
+/// refused unless `force`, which removes that run's files first (summary.json first of all,
+/// so the directory never looks complete while the new run writes into it).
+pub fn prepare(dir: &Path, force: bool) -> Result<(), InputError> {
+    let shown = dir.display();
+    match (state(dir), force) {
+        (DirState::Completed, false) => {
+            return Err(InputError::new(format!(
+                "{shown}: holds a completed run ({SUMMARY} exists); choose another --out or \
+                 pass --force to overwrite it"
+            )));
+        }
+        (DirState::Unfinished, false) => {
+            return Err(InputError::new(format!(
+                "{shown}: holds an unfinished run ({CHECKPOINT} exists, {SUMMARY} does not); \
+                 continue it with `--resume {shown}`, choose another --out, or pass --force to \
+                 start over"
+            )));
+        }
+        (DirState::Empty, _) => {}
+        (_, true) => {
+            for name in RUN_FILES {
+                for path in [dir.join(name), temporary_name(&dir.join(name))] {
+                    match std::fs::remove_file(&path) {
+                        Ok(()) => {}
+                        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                        Err(e) => {
+                            return Err(InputError::new(format!(
+                                "{}: cannot remove the previous run's file: {e}",
+                                path.display()
+                            )));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| InputError::new(format!("{shown}: cannot create run directory: {e}")))
 }
 
 /// history.csv's text for `records`.
@@ -95,7 +162,15 @@ pub fn rows_csv<T: Serialize>(rows: &[T]) -> std::io::Result<Vec<u8>> {
 }
 
 /// params.toml's text: the task and its named parameters.
-pub fn params_toml(task: &str, names_values: &[(&str, f64)]) -> String {
+///
+/// A non-finite parameter is refused (the error names it): such a file could not be read
+/// back by `kestrel eval`, and a search that produced one has failed.
+pub fn params_toml(task: &str, names_values: &[(&str, f64)]) -> Result<String, String> {
+    if let Some((name, value)) = names_values.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(format!(
+            "parameter `{name}` is {value}, not a finite number; params.toml is not written"
+        ));
+    }
     let mut out = format!(
         "# kestrel {task} parameters, loadable with\n\
          #   kestrel eval --config CONFIG --params THIS_FILE\n\
@@ -104,9 +179,17 @@ pub fn params_toml(task: &str, names_values: &[(&str, f64)]) -> String {
     for (name, value) in names_values {
         // Rust prints the shortest decimal that reads back as the same f64, so the file
         // round-trips exactly and is byte-identical for identical parameters.
-        out.push_str(&format!("{name} = {}\n", toml::Value::Float(*value)));
+        // Very large or small values in exponent form: TOML's plain form of 1e300 has 300
+        // digits. Both forms are the shortest that read back as the same f64.
+        let magnitude = value.abs();
+        let text = if magnitude >= 1e16 || (magnitude != 0.0 && magnitude < 1e-5) {
+            format!("{value:e}")
+        } else {
+            toml::Value::Float(*value).to_string()
+        };
+        out.push_str(&format!("{name} = {text}\n"));
     }
-    out
+    Ok(out)
 }
 
 /// Reads a params.toml for `task` with parameters `names`, in that order.
@@ -236,14 +319,38 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("kestrel-params-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("params.toml");
-        let values = [("a", 0.1 + 0.2), ("b", -1e-17), ("c", 3.0)];
-        write_atomic(&path, params_toml("hover", &values).as_bytes()).unwrap();
-        let back = read_params(&path, "hover", &["a", "b", "c"]).unwrap();
-        assert_eq!(back, vec![0.1 + 0.2, -1e-17, 3.0]);
-        let err = read_params(&path, "gait", &["a", "b", "c"]).unwrap_err();
+        let values = [("a", 0.1 + 0.2), ("b", -1e-17), ("c", 3.0), ("d", 1e300)];
+        write_atomic(&path, params_toml("hover", &values).unwrap().as_bytes()).unwrap();
+        let back = read_params(&path, "hover", &["a", "b", "c", "d"]).unwrap();
+        assert_eq!(back, vec![0.1 + 0.2, -1e-17, 3.0, 1e300]);
+        let err = read_params(&path, "gait", &["a", "b", "c", "d"]).unwrap_err();
         assert!(err.message().contains("task"), "{err}");
-        let err = read_params(&path, "hover", &["a", "b"]).unwrap_err();
-        assert!(err.message().contains("params.c"), "{err}");
+        let err = read_params(&path, "hover", &["a", "b", "c"]).unwrap_err();
+        assert!(err.message().contains("params.d"), "{err}");
+        assert!(params_toml("hover", &[("a", f64::NAN)]).is_err());
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn force_clears_only_run_files() {
+        let dir = std::env::temp_dir().join(format!("kestrel-prepare-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(CHECKPOINT), "x").unwrap();
+        std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+        assert_eq!(state(&dir), DirState::Unfinished);
+        let err = prepare(&dir, false).unwrap_err();
+        assert!(err.message().contains("--resume"), "{err}");
+        std::fs::write(dir.join(SUMMARY), "{}").unwrap();
+        assert_eq!(state(&dir), DirState::Completed);
+        assert!(
+            prepare(&dir, false)
+                .unwrap_err()
+                .message()
+                .contains("--force")
+        );
+        prepare(&dir, true).unwrap();
+        assert_eq!(state(&dir), DirState::Empty);
+        assert!(dir.join("notes.txt").exists());
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -1,17 +1,17 @@
-//! `kestrel hover`: tune the hover controller and write the run directory.
+//! `kestrel hover`: the hover task plugged into the shared search command.
 
-use std::time::Instant;
+use std::path::PathBuf;
+use std::sync::Arc;
 
-use kestrel_optim::{Evaluator, ParamSpace};
+use kestrel_optim::{ParamSpace, SearchConfig};
+use kestrel_policies::HOVER_PARAM_NAMES;
 use serde::Serialize;
-use serde_json::json;
 
 use crate::cli::SearchArgs;
-use crate::commands::search::run_search;
-use crate::commands::thread_pool;
-use crate::config;
+use crate::commands::search::{self, SearchTask, TaskReport};
+use crate::error::InputError;
 use crate::run_dir;
-use crate::tasks::hover::{HoverRunConfig, HoverTask, named_params, score};
+use crate::tasks::hover::{HoverRunConfig, HoverTask, score};
 
 /// The `eval` block of a hover summary.
 #[derive(Debug, Serialize)]
@@ -34,118 +34,72 @@ pub struct HoverEvalBlock {
     pub initial_crashes: u32,
 }
 
-/// Runs `kestrel hover`.
-pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
-    let started = Instant::now();
-    let config: HoverRunConfig = config::load(&args.config, &args.overrides)?;
-    let task = config.task_instance()?;
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| run_dir::default_dir("hover"));
-    run_dir::prepare(&dir, args.force)?;
-    let pool = thread_pool(args.threads)?;
-    let evaluator = Evaluator::from_pool(pool.clone());
-    let initial = config.initial_params();
-    let space = ParamSpace::new(HoverTask::scale())?;
-    if !args.quiet {
-        eprintln!(
-            "kestrel hover: {} search, {} seeding, {} iterations, {} threads -> {}",
-            config.search.method.name(),
-            config.search.seeding.name(),
-            config.search.iterations,
-            evaluator.threads(),
-            dir.display()
-        );
+/// The hover task as the search command sees it.
+pub struct Hover;
+
+impl SearchTask for Hover {
+    const NAME: &'static str = "hover";
+    type Config = HoverRunConfig;
+    type Objective = HoverTask;
+
+    fn search_config(config: &HoverRunConfig) -> &SearchConfig {
+        &config.search
     }
-    let outcome = run_search(
-        &task,
-        &config.search,
-        space,
-        initial.clone(),
-        &evaluator,
-        &dir,
-        args.quiet,
-    )?;
 
-    // Held-out evaluation: the same unseen scenarios for the initial and final parameters.
-    let seeds = outcome.search.seeds().held_out_seeds(config.eval.episodes);
-    let before = score(&task, &initial, &seeds, &pool);
-    let after = score(&task, &outcome.theta, &seeds, &pool);
-    let next = outcome.search.seeds().scenario_plan(
-        config.search.seeding,
-        config.search.iterations,
-        1,
-        config.search.episodes,
-    );
-    let final_objective = evaluator
-        .evaluate(&task, &outcome.theta, next.seeds_for(0))
-        .mean_return;
-    let initial_objective = outcome.history.first().map_or(f64::NAN, |r| r.objective);
+    fn held_out_episodes(config: &HoverRunConfig) -> usize {
+        config.eval.episodes
+    }
 
-    let mut trajectory = Vec::new();
-    task.episode(&outcome.theta, seeds[0], Some(&mut trajectory));
+    fn input_files(config: &HoverRunConfig) -> Vec<(String, PathBuf)> {
+        config
+            .robot
+            .urdf
+            .iter()
+            .map(|p| ("robot.urdf".to_owned(), p.clone()))
+            .collect()
+    }
 
-    let counts = outcome.search.state().counts;
-    let eval = HoverEvalBlock {
-        objective: after.objective,
-        initial_objective: before.objective,
-        episodes: seeds.len(),
-        episode_steps: config.env.episode_steps,
-        rms_position_m: after.rms_position_m,
-        initial_rms_position_m: before.rms_position_m,
-        crashes: after.crashes,
-        initial_crashes: before.crashes,
-    };
-    let params_map = |p: &[f64]| {
-        named_params(p)
-            .into_iter()
-            .map(|(k, v)| (k.to_owned(), json!(v)))
-            .collect::<serde_json::Map<_, _>>()
-    };
-    let summary = json!({
-        "task": "hover",
-        "method": config.search.method.name(),
-        "seeding": config.search.seeding.name(),
-        "seed": config.search.seed,
-        "threads": evaluator.threads(),
-        "iterations": outcome.history.len(),
-        "rollouts": counts.rollouts,
-        "failed_rollouts": counts.diverged,
-        "terminated_rollouts": counts.terminated,
-        "search_seconds": outcome.seconds,
-        "wall_seconds": started.elapsed().as_secs_f64(),
-        "initial": { "objective": initial_objective, "params": params_map(&initial) },
-        "final": { "objective": final_objective, "params": params_map(&outcome.theta) },
-        "eval": eval,
-    });
+    fn build(config: &HoverRunConfig) -> Result<HoverTask, InputError> {
+        config.task_instance()
+    }
 
-    let write = |name: &str, bytes: &[u8]| {
-        run_dir::write_atomic(&dir.join(name), bytes)
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", dir.join(name).display()))
-    };
-    write(
-        run_dir::PARAMS,
-        run_dir::params_toml("hover", &named_params(&outcome.theta)).as_bytes(),
-    )?;
-    write(run_dir::TRAJECTORY, &run_dir::rows_csv(&trajectory)?)?;
-    let last_rollouts = outcome.history.last().map_or(0, |r| r.rollouts);
-    let svg = run_dir::curve_svg(
-        "kestrel hover: learning curve",
-        &outcome.history,
-        [(0, before.objective), (last_rollouts, after.objective)],
-    )
-    .map_err(|e| anyhow::anyhow!("cannot draw the learning curve: {e}"))?;
-    write(run_dir::CURVE, svg.as_bytes())?;
-    write("config.toml", toml::to_string(&config)?.as_bytes())?;
-    // Last: summary.json marks the run complete.
-    write(
-        run_dir::SUMMARY,
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
+    fn space(_config: &HoverRunConfig) -> Result<ParamSpace, InputError> {
+        ParamSpace::new(HoverTask::scale()).map_err(|e| InputError::new(e.to_string()))
+    }
 
-    if !args.quiet {
-        eprintln!(
+    fn initial(config: &HoverRunConfig) -> Vec<f64> {
+        config.initial_params()
+    }
+
+    fn param_names(_config: &HoverRunConfig) -> Vec<&'static str> {
+        HOVER_PARAM_NAMES.to_vec()
+    }
+
+    fn report(
+        config: &HoverRunConfig,
+        task: &HoverTask,
+        initial: &[f64],
+        theta: &[f64],
+        seeds: &[u64],
+        pool: &Arc<rayon::ThreadPool>,
+    ) -> anyhow::Result<TaskReport> {
+        let before = score(task, initial, seeds, pool);
+        let after = score(task, theta, seeds, pool);
+        let mut trajectory = Vec::new();
+        if let Some(&seed) = seeds.first() {
+            task.episode(theta, seed, Some(&mut trajectory));
+        }
+        let eval = HoverEvalBlock {
+            objective: after.objective,
+            initial_objective: before.objective,
+            episodes: seeds.len(),
+            episode_steps: config.env.episode_steps,
+            rms_position_m: after.rms_position_m,
+            initial_rms_position_m: before.rms_position_m,
+            crashes: after.crashes,
+            initial_crashes: before.crashes,
+        };
+        let message = format!(
             "held-out ({} episodes of {} steps): objective {:.3} (initial {:.3}, ratio of costs \
              {:.3}), rms position {:.3} m (initial {:.3} m), crashes {} (initial {})",
             eval.episodes,
@@ -158,11 +112,16 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
             eval.crashes,
             eval.initial_crashes
         );
-        eprintln!(
-            "wrote {} in {:.1} s",
-            dir.display(),
-            started.elapsed().as_secs_f64()
-        );
+        Ok(TaskReport {
+            held_out: [before.objective, after.objective],
+            eval: serde_json::to_value(&eval)?,
+            files: vec![(run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?)],
+            message,
+        })
     }
-    Ok(())
+}
+
+/// Runs `kestrel hover`.
+pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
+    search::run::<Hover>(args)
 }

@@ -1,0 +1,59 @@
+//! Graceful stopping on SIGINT and SIGTERM.
+//!
+//! The first signal only raises a flag: the search finishes the iteration in flight, writes
+//! its checkpoint and returns [`Interrupted`](crate::error::Interrupted). A second signal
+//! ends the process at once with the same exit code: the checkpoint of the last completed
+//! iteration is already on disk, so only the iteration in flight is lost.
+//!
+//! The handlers stay installed for the rest of the process: signal-hook cannot restore the
+//! default action, and removing them would leave the signals ignored.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+use signal_hook::consts::{SIGINT, SIGTERM};
+
+use crate::error::Signal;
+
+/// Watches for SIGINT and SIGTERM (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Interrupt {
+    received: Arc<AtomicUsize>,
+}
+
+static INSTALLED: Mutex<Option<Interrupt>> = Mutex::new(None);
+
+impl Interrupt {
+    /// Installs the handlers (once per process; later calls return the same watcher).
+    pub fn install() -> std::io::Result<Self> {
+        let mut installed = INSTALLED.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(existing) = &*installed {
+            return Ok(existing.clone());
+        }
+        let received = Arc::new(AtomicUsize::new(0));
+        let armed = Arc::new(AtomicBool::new(false));
+        for (signal, kind) in [(SIGINT, Signal::Interrupt), (SIGTERM, Signal::Terminate)] {
+            // Order matters: the shutdown action must run before the one that arms it, so
+            // that the first signal only arms and the second one exits.
+            signal_hook::flag::register_conditional_shutdown(
+                signal,
+                i32::from(kind.exit_code()),
+                Arc::clone(&armed),
+            )?;
+            signal_hook::flag::register_usize(signal, Arc::clone(&received), signal as usize)?;
+            signal_hook::flag::register(signal, Arc::clone(&armed))?;
+        }
+        let watcher = Self { received };
+        *installed = Some(watcher.clone());
+        Ok(watcher)
+    }
+
+    /// The signal received so far, if any (the last one when several arrived).
+    pub fn requested(&self) -> Option<Signal> {
+        match self.received.load(Ordering::SeqCst) {
+            0 => None,
+            s if s == SIGTERM as usize => Some(Signal::Terminate),
+            _ => Some(Signal::Interrupt),
+        }
+    }
+}

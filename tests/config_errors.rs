@@ -1,0 +1,372 @@
+//! Bad input, one test per class of mistake: the real binary must exit 2 with one message
+//! naming the file (or `--set`), the key with line and column where the file has it, and what
+//! was expected; never panic, never leave a run directory behind.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn kestrel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kestrel"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the kestrel binary runs")
+}
+
+/// A scratch directory for one test, empty.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("kestrel-cfg-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `kestrel hover` on a config with `body` (and `extra` arguments) in a scratch
+/// directory; asserts exit code 2, a one-message error with each of `expected`, no panic and
+/// no run directory. Returns the message.
+fn refused(name: &str, body: &str, extra: &[&str], expected: &[&str]) -> String {
+    let dir = scratch(name);
+    let config = dir.join("c.toml");
+    std::fs::write(&config, body).unwrap();
+    let out = dir.join("run");
+    let mut args = vec![
+        "hover",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend(extra);
+    let o = kestrel(&args);
+    let msg = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{name}: {msg}");
+    assert!(msg.starts_with("error: "), "{name}: {msg}");
+    assert_eq!(
+        msg.matches("error:").count(),
+        1,
+        "{name}: one message: {msg}"
+    );
+    assert!(!msg.contains("panicked"), "{name}: {msg}");
+    for e in expected {
+        assert!(msg.contains(e), "{name}: expected {e:?} in: {msg}");
+    }
+    assert!(!out.exists(), "{name}: bad input left a run directory");
+    std::fs::remove_dir_all(dir).unwrap();
+    msg
+}
+
+const HOVER: &str = "task = \"hover\"\n";
+
+#[test]
+fn misspelt_key_in_the_file_is_located_and_the_valid_keys_listed() {
+    refused(
+        "misspelt",
+        "task = \"hover\"\n[search]\nitertions = 3\n",
+        &[],
+        &[
+            "c.toml:3:1",
+            "search.itertions",
+            "expected one of",
+            "`iterations`",
+        ],
+    );
+    refused(
+        "unknown-section",
+        "task = \"hover\"\n[serach]\neps = 1\n",
+        &[],
+        &["c.toml:2:2", "serach", "expected one of"],
+    );
+}
+
+#[test]
+fn misspelt_key_in_an_override_names_the_override() {
+    refused(
+        "set-misspelt",
+        HOVER,
+        &["--set", "search.epss=0.1"],
+        &["--set search.epss", "unknown field", "`eps`"],
+    );
+}
+
+#[test]
+fn wrong_type_in_the_file_is_located() {
+    refused(
+        "type-file",
+        "task = \"hover\"\n[search]\niterations = \"many\"\n",
+        &[],
+        &["c.toml:3:14", "search.iterations", "expected u64"],
+    );
+    refused(
+        "type-float-for-int",
+        "task = \"hover\"\n[env]\nepisode_steps = 1.5\n",
+        &[],
+        &["c.toml:3:17", "env.episode_steps", "expected u32"],
+    );
+}
+
+#[test]
+fn wrong_type_in_an_override_names_the_override() {
+    refused(
+        "type-set",
+        HOVER,
+        &["--set", "search.iterations=\"many\""],
+        &["--set search.iterations", "expected u64"],
+    );
+    // A value made into a table by a dotted override.
+    refused(
+        "type-set-table",
+        HOVER,
+        &["--set", "search.eps.x=1"],
+        &["--set search.eps", "expected f64"],
+    );
+}
+
+#[test]
+fn out_of_range_values_in_the_file_are_located() {
+    for (name, body, at, key) in [
+        ("eps", "[search]\neps = 0\n", "c.toml:3:7", "search.eps"),
+        (
+            "step",
+            "[search]\nstep_size = -0.1\n",
+            "c.toml:3:13",
+            "search.step_size",
+        ),
+        (
+            "iterations",
+            "[search]\niterations = 0\n",
+            "c.toml:3:14",
+            "search.iterations",
+        ),
+        (
+            "episodes",
+            "[search]\nepisodes = 0\n",
+            "c.toml:3:12",
+            "search.episodes",
+        ),
+        (
+            "beta",
+            "[search]\nadam_beta1 = 1.0\n",
+            "c.toml:3:14",
+            "search.adam_beta1",
+        ),
+        (
+            "gusts",
+            "[env.gusts]\nscale = -1\n",
+            "c.toml:3:9",
+            "env.gusts.scale",
+        ),
+        (
+            "array",
+            "[env]\ntarget_m = [0, nan, 0]\n",
+            "c.toml:3:16",
+            "env.target_m[1]",
+        ),
+        (
+            "trim",
+            "[policy]\ntrim_collective = 2\n",
+            "c.toml:3:19",
+            "policy.trim_collective",
+        ),
+        (
+            "eval",
+            "[eval]\nepisodes = 0\n",
+            "c.toml:3:12",
+            "eval.episodes",
+        ),
+    ] {
+        let body = format!("{HOVER}{body}");
+        let msg = refused(name, &body, &[], &[at, key]);
+        assert!(
+            msg.contains("must be"),
+            "{name}: says what was expected: {msg}"
+        );
+    }
+}
+
+#[test]
+fn out_of_range_values_in_an_override_name_the_override() {
+    for (set, key, expected) in [
+        ("search.eps=-1", "search.eps", "must be > 0"),
+        ("search.step_size=0", "search.step_size", "must be > 0"),
+        (
+            "search.iterations=0",
+            "search.iterations",
+            "must be at least 1",
+        ),
+        ("search.sigma=nan", "search.sigma", "must be > 0"),
+        (
+            "env.gusts.ar_coefficient=2",
+            "env.gusts.ar_coefficient",
+            "must be",
+        ),
+    ] {
+        refused(set, HOVER, &["--set", set], &["--set", key, expected]);
+    }
+}
+
+#[test]
+fn nan_or_infinite_initial_parameters_are_refused() {
+    refused(
+        "nan-file",
+        "task = \"hover\"\n[initial]\nelevator_q = nan\n",
+        &[],
+        &["c.toml:3:14", "initial.elevator_q", "finite"],
+    );
+    refused(
+        "inf-set",
+        HOVER,
+        &["--set", "initial.elevator_q=-inf"],
+        &["--set", "initial.elevator_q", "finite"],
+    );
+    refused(
+        "unknown-param",
+        "task = \"hover\"\n[initial]\nelevatorq = 1\n",
+        &[],
+        &["c.toml:3:13", "initial.elevatorq", "elevator_q"],
+    );
+}
+
+#[test]
+fn missing_urdf_is_located_and_named() {
+    refused(
+        "urdf-file",
+        "task = \"hover\"\n[robot]\nurdf = \"no/such.urdf\"\n",
+        &[],
+        &["c.toml:3:8", "robot.urdf", "no/such.urdf", "not a file"],
+    );
+    refused(
+        "urdf-set",
+        HOVER,
+        &["--set", "robot.urdf=no/such.urdf"],
+        &["--set", "robot.urdf", "no/such.urdf", "current directory"],
+    );
+}
+
+#[test]
+fn malformed_urdf_names_the_file_and_key() {
+    let dir = scratch("urdf-bad");
+    let urdf = dir.join("broken.urdf");
+    std::fs::write(&urdf, "<robot name=\"x\"><link name=").unwrap();
+    let set = format!("robot.urdf={}", urdf.display());
+    refused(
+        "urdf-bad",
+        HOVER,
+        &["--set", &set],
+        &["broken.urdf", "robot.urdf"],
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn invalid_toml_is_located() {
+    refused(
+        "syntax",
+        "task = \"hover\"\n[search\neps = 1\n",
+        &[],
+        &["c.toml:2:8", "invalid TOML"],
+    );
+}
+
+#[test]
+fn missing_or_wrong_task_is_refused() {
+    refused("no-task", "[search]\neps = 1\n", &[], &["c.toml", "`task`"]);
+    refused(
+        "wrong-task",
+        "task = \"gait\"\n",
+        &[],
+        &["c.toml:1:8", "kestrel gait"],
+    );
+    refused(
+        "bad-task",
+        "task = \"hovr\"\n",
+        &[],
+        &["c.toml:1:8", "task", "`hover`"],
+    );
+}
+
+#[test]
+fn unusable_method_is_refused_before_the_run_starts() {
+    // lr-action needs an exploring objective (policy noise on the actions); until the hover
+    // task is one, the search must not start and fail later.
+    if Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs/hover-lr-action.toml")
+        .exists()
+    {
+        return;
+    }
+    refused(
+        "lr-action",
+        HOVER,
+        &["--set", "search.method=\"lr-action\""],
+        &["--set", "search.method", "lr-action"],
+    );
+}
+
+#[test]
+fn missing_config_file_is_named() {
+    let o = kestrel(&["hover", "--config", "no/such/config.toml", "--quiet"]);
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{msg}");
+    assert!(msg.contains("no/such/config.toml"), "{msg}");
+    assert!(msg.contains("cannot read config"), "{msg}");
+}
+
+#[test]
+fn malformed_command_lines_exit_2() {
+    for args in [
+        &["hover"][..],
+        &[
+            "hover",
+            "--config",
+            "configs/hover.toml",
+            "--set",
+            "novalue",
+        ],
+        &["hover", "--config", "configs/hover.toml", "--threads", "0"],
+        &["hover", "--resume", "x", "--out", "y"],
+    ] {
+        let o = kestrel(args);
+        let msg = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {msg}");
+        assert!(!msg.contains("panicked"), "{msg}");
+    }
+}
+
+#[test]
+fn eval_refuses_unusable_parameter_files() {
+    let dir = scratch("eval-params");
+    let params = dir.join("params.toml");
+    for (name, body, expected) in [
+        (
+            "nan",
+            "task = \"hover\"\n[params]\nelevator_q = nan\n",
+            "finite",
+        ),
+        (
+            "typo",
+            "task = \"hover\"\n[params]\nelevatorq = 1\n",
+            "params.elevatorq",
+        ),
+        ("task", "task = \"gait\"\n[params]\n", "task"),
+        ("syntax", "task = \n", "invalid TOML"),
+    ] {
+        std::fs::write(&params, body).unwrap();
+        let o = kestrel(&[
+            "eval",
+            "--config",
+            "configs/hover.toml",
+            "--params",
+            params.to_str().unwrap(),
+            "--episodes",
+            "1",
+        ]);
+        let msg = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {msg}");
+        assert!(
+            msg.contains("params.toml") && msg.contains(expected),
+            "{name}: {msg}"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
