@@ -420,8 +420,9 @@ fn resume_refuses_another_config_an_edited_urdf_or_a_damaged_checkpoint() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let msg = stderr(&o);
+    // The file's defaults differ from the run's overrides; the first differing key is named.
     assert!(
-        msg.contains("search.iterations") && msg.contains("started with 6"),
+        msg.contains("env.episode_steps") && msg.contains("started with 100"),
         "{msg}"
     );
 

@@ -245,7 +245,7 @@ fn missing_urdf_is_located_and_named() {
 
 #[test]
 fn malformed_urdf_names_the_file_and_key() {
-    let dir = scratch("urdf-bad");
+    let dir = scratch("urdf-bad-file");
     let urdf = dir.join("broken.urdf");
     std::fs::write(&urdf, "<robot name=\"x\"><link name=").unwrap();
     let set = format!("robot.urdf={}", urdf.display());
@@ -337,12 +337,13 @@ fn malformed_command_lines_exit_2() {
 fn eval_refuses_unusable_parameter_files() {
     let dir = scratch("eval-params");
     let params = dir.join("params.toml");
+    let mut nan_params = String::from("task = \"hover\"\n[params]\n");
+    for name in kestrel::policies::HOVER_PARAM_NAMES {
+        let value = if name == "elevator_q" { "nan" } else { "0.0" };
+        nan_params.push_str(&format!("{name} = {value}\n"));
+    }
     for (name, body, expected) in [
-        (
-            "nan",
-            "task = \"hover\"\n[params]\nelevator_q = nan\n",
-            "finite",
-        ),
+        ("nan", nan_params.as_str(), "finite"),
         (
             "typo",
             "task = \"hover\"\n[params]\nelevatorq = 1\n",

@@ -19,10 +19,10 @@ fn run(method: &str, threads: u16, out: &Path, config: &str) {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(["hover", "--config", config, "--out", out.to_str().unwrap()])
         .args(["--set", &method])
-        .args(["--set", "search.iterations=4", "--set", "search.episodes=3"])
+        .args(["--set", "search.iterations=6", "--set", "search.episodes=3"])
         // `common` seeding: fresh scenarios every iteration, so the iteration's seeds matter.
         .args(["--set", "search.seeding=\"common\""])
-        .args(["--set", "env.episode_steps=120", "--set", "eval.episodes=3"])
+        .args(["--set", "env.episode_steps=200", "--set", "eval.episodes=3"])
         .args(["--threads", &threads, "--quiet"])
         .output()
         .expect("the kestrel binary runs");
@@ -64,7 +64,7 @@ fn check(method: &str, config: &str) {
     let again = fingerprint(&dirs[2].1);
     assert_eq!(one, two, "{method}: 1 vs 2 threads");
     assert_eq!(two, again, "{method}: repeated run");
-    assert_eq!(one.1.len(), 5, "{method}: 4 history rows");
+    assert_eq!(one.1.len(), 7, "{method}: 6 history rows");
     // The search moved: comparing two untouched initial vectors would prove nothing.
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dirs[0].1.join("summary.json")).unwrap())
