@@ -18,5 +18,7 @@ pub mod commands;
 pub mod config;
 pub mod error;
 pub mod interrupt;
+pub mod plots;
+pub mod replay;
 pub mod run_dir;
 pub mod tasks;
