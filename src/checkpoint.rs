@@ -103,13 +103,23 @@ impl Checkpoint {
         })
     }
 
-    /// Writes `dir/checkpoint.toml` atomically.
+    /// Writes `dir/checkpoint.toml` atomically and synced to disk.
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
+        self.write_with(dir, true)
+    }
+
+    /// Writes `dir/checkpoint.toml` atomically; synced to disk only if `sync` (see
+    /// [`run_dir::write_atomic_unsynced`]).
+    pub fn write_with(&self, dir: &Path, sync: bool) -> anyhow::Result<()> {
         let path = dir.join(CHECKPOINT);
         let text = toml::to_string(self)
             .map_err(|e| anyhow::anyhow!("cannot serialise the checkpoint: {e}"))?;
-        run_dir::write_atomic(&path, text.as_bytes())
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+        let written = if sync {
+            run_dir::write_atomic(&path, text.as_bytes())
+        } else {
+            run_dir::write_atomic_unsynced(&path, text.as_bytes())
+        };
+        written.map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
     }
 
     /// Reads `dir/checkpoint.toml` of a `task` run; a missing, malformed or foreign

@@ -50,11 +50,25 @@ pub fn temporary_name(path: &Path) -> PathBuf {
 /// The data is synced before the rename, so that after a crash of the whole machine the
 /// name never points at an empty file; a killed process needs only the rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_renamed(path, bytes, true)
+}
+
+/// [`write_atomic`] without the sync: as safe against a killed process (the kernel keeps
+/// the written data), not against the machine losing power. For files rewritten every
+/// iteration, where a sync each time costs more than the iteration on slow disks (15 ms per
+/// sync measured on a VM disk).
+pub fn write_atomic_unsynced(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_renamed(path, bytes, false)
+}
+
+fn write_renamed(path: &Path, bytes: &[u8], sync: bool) -> std::io::Result<()> {
     let tmp = temporary_name(path);
     {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
+        if sync {
+            f.sync_all()?;
+        }
     }
     std::fs::rename(&tmp, path)
 }

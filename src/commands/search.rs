@@ -123,6 +123,7 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
     let first = search.state().iteration;
     let total = search_config.iterations;
     let mut failure: Option<anyhow::Error> = None;
+    let mut last_sync = Instant::now();
     let finish = if interrupt.requested().is_some() {
         Finish::Stopped
     } else {
@@ -146,9 +147,16 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
             checkpoint.state = state.clone();
             checkpoint.history.push(record.clone());
             // The checkpoint first: it is the resumable state, history.csv a view of it.
-            let written = checkpoint.write(&dir).and_then(|()| {
+            // Every iteration survives a killed process; a sync (against power loss) at most
+            // every SYNC_SECONDS keeps short iterations from waiting on the disk.
+            let sync = last_sync.elapsed().as_secs_f64() >= SYNC_SECONDS;
+            if sync {
+                last_sync = Instant::now();
+            }
+            let written = checkpoint.write_with(&dir, sync).and_then(|()| {
                 let path = dir.join(run_dir::HISTORY);
-                run_dir::write_atomic(&path, run_dir::history_csv(&checkpoint.history).as_bytes())
+                let csv = run_dir::history_csv(&checkpoint.history);
+                run_dir::write_atomic_unsynced(&path, csv.as_bytes())
                     .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
             });
             if let Err(e) = written {
@@ -178,6 +186,8 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
         })
     };
     if let (Finish::Stopped, Some(stop)) = (finish, interrupted(search.state().iteration)) {
+        // Rewritten synced: the checkpoint a user resumes from must survive a power loss too.
+        checkpoint.write(&dir)?;
         return Err(stop.into());
     }
 
@@ -279,6 +289,9 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// The longest a checkpoint goes unsynced to disk: what a power loss can cost, at most.
+const SYNC_SECONDS: f64 = 10.0;
 
 /// Rollouts scored with the failure penalty: ended early by the task or diverged.
 fn failed(counts: &RolloutCounts) -> u64 {
