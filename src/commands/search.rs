@@ -481,3 +481,155 @@ fn resume<T: SearchTask>(dir: &Path, args: &SearchArgs) -> anyhow::Result<Prepar
         checkpoint,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    //! The driver with a task of its own, as `kestrel gait` will use it: nothing in it is
+    //! hover's.
+    use super::*;
+    use crate::config::Task;
+    use kestrel_optim::{Rollout, RolloutStatus};
+    use serde::{Deserialize, Serialize};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct ToyConfig {
+        task: Task,
+        search: SearchConfig,
+        initial: Vec<f64>,
+    }
+
+    impl RunConfig for ToyConfig {
+        // A stand-in: the driver only needs the config's task to match its command.
+        const TASK: Task = Task::Gait;
+        fn task(&self) -> Task {
+            self.task
+        }
+        fn resolve_paths(&mut self, _: &Path, _: &dyn Fn(&str) -> bool) {}
+        fn validate(&self) -> Result<(), (String, String)> {
+            self.search
+                .validate_for(2)
+                .map_err(|e| ("search".into(), e.to_string()))
+        }
+    }
+
+    /// Maximise -(x - 1)^2 - (y - 1)^2; beyond |x| > 3 the "simulation" blows up: NaN,
+    /// reported as diverged with a finite penalty, as a task must.
+    struct Toy;
+
+    impl Objective for Toy {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rollout(&self, p: &[f64], _seed: u64) -> Rollout {
+            let value = if p[0].abs() > 3.0 {
+                f64::NAN
+            } else {
+                -(p[0] - 1.0).powi(2) - (p[1] - 1.0).powi(2)
+            };
+            if value.is_finite() {
+                Rollout::completed(value, 1)
+            } else {
+                Rollout {
+                    episode_return: -100.0,
+                    status: RolloutStatus::Diverged,
+                    steps: 1,
+                }
+            }
+        }
+    }
+
+    impl SearchTask for Toy {
+        const NAME: &'static str = "gait";
+        type Config = ToyConfig;
+        type Objective = Toy;
+        fn search_config(config: &ToyConfig) -> &SearchConfig {
+            &config.search
+        }
+        fn held_out_episodes(_: &ToyConfig) -> usize {
+            2
+        }
+        fn input_files(_: &ToyConfig) -> Vec<(String, PathBuf)> {
+            Vec::new()
+        }
+        fn build(_: &ToyConfig) -> Result<Toy, InputError> {
+            Ok(Toy)
+        }
+        fn space(_: &ToyConfig) -> Result<ParamSpace, InputError> {
+            Ok(ParamSpace::unit(2))
+        }
+        fn initial(config: &ToyConfig) -> Vec<f64> {
+            config.initial.clone()
+        }
+        fn param_names(_: &ToyConfig) -> Vec<&'static str> {
+            vec!["x", "y"]
+        }
+        fn report(
+            _: &ToyConfig,
+            toy: &Toy,
+            initial: &[f64],
+            theta: &[f64],
+            seeds: &[u64],
+            pool: &Arc<rayon::ThreadPool>,
+        ) -> anyhow::Result<TaskReport> {
+            let eval = Evaluator::from_pool(Arc::clone(pool));
+            let [before, after] =
+                [initial, theta].map(|p| eval.evaluate(toy, p, seeds).mean_return);
+            Ok(TaskReport {
+                eval: json!({ "objective": after, "initial_objective": before }),
+                held_out: [before, after],
+                files: vec![("toy.txt", b"toy".to_vec())],
+                message: String::new(),
+            })
+        }
+    }
+
+    #[test]
+    fn a_task_of_its_own_runs_and_counts_diverged_rollouts() {
+        let dir = std::env::temp_dir().join(format!("kestrel-toy-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let config = dir.join("toy.toml");
+        // Central differences at x = 2.99 with eps 0.05 put one point beyond 3.
+        std::fs::write(
+            &config,
+            "task = \"gait\"\ninitial = [2.99, 0.0]\n[search]\niterations = 5\nstep_rule = \
+             \"fixed\"\nstep_size = 0.1\n",
+        )
+        .unwrap();
+        let out = dir.join("run");
+        let args = SearchArgs {
+            config: Some(config),
+            out: Some(out.clone()),
+            resume: None,
+            overrides: Vec::new(),
+            threads: Some(2),
+            force: false,
+            quiet: true,
+        };
+        run::<Toy>(&args).unwrap();
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["task"], "gait");
+        assert_eq!(summary["iterations"], 5);
+        assert!(
+            summary["diverged_rollouts"].as_u64().unwrap() > 0,
+            "{summary}"
+        );
+        assert_eq!(summary["failed_rollouts"], summary["diverged_rollouts"]);
+        let params = std::fs::read_to_string(out.join("params.toml")).unwrap();
+        assert!(params.contains("task = \"gait\"") && params.contains("\nx = "));
+        assert!(out.join("toy.txt").exists());
+        // A completed run resumes to nothing.
+        let resume = SearchArgs {
+            config: None,
+            out: None,
+            resume: Some(out.clone()),
+            ..args
+        };
+        let err = run::<Toy>(&resume).unwrap_err();
+        assert!(err.downcast_ref::<InputError>().is_some(), "{err}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
