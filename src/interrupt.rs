@@ -57,3 +57,34 @@ impl Interrupt {
         }
     }
 }
+
+impl Interrupt {
+    /// Runs `work`, printing `note(signal)` to stderr as soon as a signal arrives (the work
+    /// itself only notices at its next check, which may be an iteration away), unless
+    /// `quiet`.
+    pub fn while_watching<R>(
+        &self,
+        quiet: bool,
+        note: impl Fn(Signal) -> String + Sync,
+        work: impl FnOnce() -> R,
+    ) -> R {
+        if quiet {
+            return work();
+        }
+        let done = AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            scope.spawn(|| {
+                while !done.load(Ordering::SeqCst) {
+                    if let Some(signal) = self.requested() {
+                        eprintln!("{}", note(signal));
+                        return;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(50));
+                }
+            });
+            let result = work();
+            done.store(true, Ordering::SeqCst);
+            result
+        })
+    }
+}

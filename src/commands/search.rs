@@ -20,7 +20,7 @@ use crate::checkpoint::{Checkpoint, InputFile, config_table, first_difference};
 use crate::cli::SearchArgs;
 use crate::commands::thread_pool;
 use crate::config::{self, RunConfig};
-use crate::error::{InputError, Interrupted};
+use crate::error::{InputError, Interrupted, Signal};
 use crate::interrupt::Interrupt;
 use crate::run_dir::{self, DirState};
 
@@ -124,10 +124,18 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
     let total = search_config.iterations;
     let mut failure: Option<anyhow::Error> = None;
     let mut last_sync = Instant::now();
-    let finish = if interrupt.requested().is_some() {
-        Finish::Stopped
-    } else {
-        search.run(&evaluator, &objective, |record, state| {
+    let note = |signal: Signal| {
+        format!(
+            "{} received: finishing the iteration in flight, then saving the checkpoint \
+             (press Ctrl-C again to stop at once, losing that iteration)",
+            signal.name()
+        )
+    };
+    let finish = interrupt.while_watching(args.quiet, note, || {
+        if interrupt.requested().is_some() {
+            Ok(Finish::Stopped)
+        } else {
+            search.run(&evaluator, &objective, |record, state| {
             // A non-finite parameter would poison every later iteration and params.toml:
             // stop before it reaches the checkpoint, which keeps the last finite state.
             if let Some(j) = state.theta.iter().position(|v| !v.is_finite()) {
@@ -171,8 +179,9 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
             } else {
                 Control::Continue
             }
-        })?
-    };
+        })
+        }
+    })?;
     if let Some(e) = failure {
         return Err(e);
     }
