@@ -1,18 +1,18 @@
-//! `kestrel gait`: tune the trot's 12 parameters and write the run directory.
+//! `kestrel gait`: the gait task plugged into the shared search command.
 
-use std::time::Instant;
+use std::path::PathBuf;
+use std::sync::Arc;
 
-use kestrel_optim::{Evaluator, ParamSpace};
+use kestrel_optim::{ParamSpace, SearchConfig};
+use kestrel_policies::gait::PARAM_NAMES;
 use serde::Serialize;
-use serde_json::json;
 
 use crate::cli::SearchArgs;
-use crate::commands::search::run_search;
-use crate::commands::thread_pool;
-use crate::config;
+use crate::commands::search::{self, SearchTask, TaskReport};
+use crate::error::InputError;
 use crate::run_dir;
 use crate::tasks::gait::{
-    GaitRunConfig, GaitTrajectoryRow, RobustnessRow, gait_scale, named_params, robustness, score,
+    GaitRunConfig, GaitTask, GaitTrajectoryRow, RobustnessRow, gait_scale, robustness, score,
 };
 
 /// The `eval` block of a gait summary.
@@ -46,142 +46,95 @@ pub struct GaitEvalBlock {
     pub robustness: Vec<RobustnessRow>,
 }
 
-/// Runs `kestrel gait`.
-pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
-    let started = Instant::now();
-    let config: GaitRunConfig = config::load(&args.config, &args.overrides)?;
-    let task = config.task_instance()?;
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| run_dir::default_dir("gait"));
-    run_dir::prepare(&dir, args.force)?;
-    let pool = thread_pool(args.threads)?;
-    let evaluator = Evaluator::from_pool(pool.clone());
-    let initial = task.initial_params(&config.initial);
-    let (lower, upper) = task.bounds();
-    let initial: Vec<f64> = initial
-        .iter()
-        .zip(lower.iter().zip(&upper))
-        .map(|(v, (lo, hi))| v.clamp(*lo, *hi))
-        .collect();
-    let space = ParamSpace::new(gait_scale(task.leg_length_m()))?.with_bounds(lower, upper)?;
-    if !args.quiet {
-        for w in &task.robot().warnings {
-            eprintln!("warning: {w}");
-        }
-        eprintln!(
-            "kestrel gait: {} ({} legs found), {} search, {} seeding, {} iterations, {} threads \
-             -> {}",
-            task.robot().model.name,
-            task.robot().legs.legs.len(),
-            config.search.method.name(),
-            config.search.seeding.name(),
-            config.search.iterations,
-            evaluator.threads(),
-            dir.display()
-        );
+/// The gait task as the search command sees it.
+pub struct Gait;
+
+impl SearchTask for Gait {
+    const NAME: &'static str = "gait";
+    type Config = GaitRunConfig;
+    type Objective = GaitTask;
+
+    fn search_config(config: &GaitRunConfig) -> &SearchConfig {
+        &config.search
     }
-    let outcome = run_search(
-        &task,
-        &config.search,
-        space,
-        initial.clone(),
-        &evaluator,
-        &dir,
-        args.quiet,
-    )?;
 
-    let seeds = outcome.search.seeds().held_out_seeds(config.eval.episodes);
-    let before = score(&task, &initial, &seeds, &pool);
-    let after = score(&task, &outcome.theta, &seeds, &pool);
-    let sweep_seeds = &seeds[..config.eval.robustness_episodes.min(seeds.len())];
-    let sweep = if sweep_seeds.is_empty() {
-        Vec::new()
-    } else {
-        robustness(&task, &outcome.theta, sweep_seeds, &pool)
-    };
-    let next = outcome.search.seeds().scenario_plan(
-        config.search.seeding,
-        config.search.iterations,
-        1,
-        config.search.episodes,
-    );
-    let final_objective = evaluator
-        .evaluate(&task, &outcome.theta, next.seeds_for(0))
-        .mean_return;
-    let initial_objective = outcome.history.first().map_or(f64::NAN, |r| r.objective);
+    fn held_out_episodes(config: &GaitRunConfig) -> usize {
+        config.eval.episodes
+    }
 
-    let mut trajectory = Vec::new();
-    task.episode(&outcome.theta, seeds[0], |obs, _| {
-        trajectory.push(GaitTrajectoryRow::from_observation(obs));
-    });
+    fn input_files(config: &GaitRunConfig) -> Vec<(String, PathBuf)> {
+        vec![("robot.urdf".to_owned(), config.robot.urdf.clone())]
+    }
 
-    let counts = outcome.search.state().counts;
-    let eval = GaitEvalBlock {
-        objective: after.objective,
-        initial_objective: before.objective,
-        episodes: seeds.len(),
-        episode_s: config.env.episode_s,
-        speed_m_s: after.speed_m_s,
-        initial_speed_m_s: before.speed_m_s,
-        falls: after.falls,
-        initial_falls: before.falls,
-        foot_slip_m_s: after.foot_slip_m_s,
-        max_tilt_deg: after.max_tilt_deg,
-        robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
-        robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
-        robustness: sweep,
-    };
-    let params_map = |p: &[f64]| {
-        named_params(p)
-            .into_iter()
-            .map(|(k, v)| (k.to_owned(), json!(v)))
-            .collect::<serde_json::Map<_, _>>()
-    };
-    let summary = json!({
-        "task": "gait",
-        "robot": task.robot().model.name,
-        "method": config.search.method.name(),
-        "seeding": config.search.seeding.name(),
-        "seed": config.search.seed,
-        "threads": evaluator.threads(),
-        "iterations": outcome.history.len(),
-        "rollouts": counts.rollouts,
-        "failed_rollouts": counts.diverged,
-        "terminated_rollouts": counts.terminated,
-        "search_seconds": outcome.seconds,
-        "wall_seconds": started.elapsed().as_secs_f64(),
-        "initial": { "objective": initial_objective, "params": params_map(&initial) },
-        "final": { "objective": final_objective, "params": params_map(&outcome.theta) },
-        "eval": eval,
-    });
+    fn build(config: &GaitRunConfig) -> Result<GaitTask, InputError> {
+        config.task_instance()
+    }
 
-    let write = |name: &str, bytes: &[u8]| {
-        run_dir::write_atomic(&dir.join(name), bytes)
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", dir.join(name).display()))
-    };
-    write(
-        run_dir::PARAMS,
-        run_dir::params_toml("gait", &named_params(&outcome.theta)).as_bytes(),
-    )?;
-    write(run_dir::TRAJECTORY, &run_dir::rows_csv(&trajectory)?)?;
-    let last_rollouts = outcome.history.last().map_or(0, |r| r.rollouts);
-    let svg = run_dir::curve_svg(
-        "kestrel gait: learning curve",
-        &outcome.history,
-        [(0, before.objective), (last_rollouts, after.objective)],
-    )
-    .map_err(|e| anyhow::anyhow!("cannot draw the learning curve: {e}"))?;
-    write(run_dir::CURVE, svg.as_bytes())?;
-    write("config.toml", toml::to_string(&config)?.as_bytes())?;
-    write(
-        run_dir::SUMMARY,
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
+    fn space(config: &GaitRunConfig) -> Result<ParamSpace, InputError> {
+        let task = config.task_instance()?;
+        let (lower, upper) = task.bounds();
+        ParamSpace::new(gait_scale(task.leg_length_m()))
+            .and_then(|s| s.with_bounds(lower, upper))
+            .map_err(|e| InputError::new(e.to_string()))
+    }
 
-    if !args.quiet {
-        eprintln!(
+    fn initial(config: &GaitRunConfig) -> Vec<f64> {
+        // The default gait, overridden by `[initial]`, clamped into the search bounds.
+        match config.task_instance() {
+            Ok(task) => {
+                let (lower, upper) = task.bounds();
+                task.initial_params(&config.initial)
+                    .iter()
+                    .zip(lower.iter().zip(&upper))
+                    .map(|(v, (lo, hi))| v.clamp(*lo, *hi))
+                    .collect()
+            }
+            Err(_) => vec![f64::NAN; 12],
+        }
+    }
+
+    fn param_names(_config: &GaitRunConfig) -> Vec<&'static str> {
+        PARAM_NAMES.to_vec()
+    }
+
+    fn report(
+        config: &GaitRunConfig,
+        task: &GaitTask,
+        initial: &[f64],
+        theta: &[f64],
+        seeds: &[u64],
+        pool: &Arc<rayon::ThreadPool>,
+    ) -> anyhow::Result<TaskReport> {
+        let before = score(task, initial, seeds, pool);
+        let after = score(task, theta, seeds, pool);
+        let sweep_seeds = &seeds[..config.eval.robustness_episodes.min(seeds.len())];
+        let sweep = if sweep_seeds.is_empty() {
+            Vec::new()
+        } else {
+            robustness(task, theta, sweep_seeds, pool)
+        };
+        let mut trajectory = Vec::new();
+        if let Some(&seed) = seeds.first() {
+            task.episode(theta, seed, |obs, _| {
+                trajectory.push(GaitTrajectoryRow::from_observation(obs));
+            });
+        }
+        let eval = GaitEvalBlock {
+            objective: after.objective,
+            initial_objective: before.objective,
+            episodes: seeds.len(),
+            episode_s: config.env.episode_s,
+            speed_m_s: after.speed_m_s,
+            initial_speed_m_s: before.speed_m_s,
+            falls: after.falls,
+            initial_falls: before.falls,
+            foot_slip_m_s: after.foot_slip_m_s,
+            max_tilt_deg: after.max_tilt_deg,
+            robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
+            robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
+            robustness: sweep,
+        };
+        let mut message = format!(
             "held-out ({} episodes of {} s): speed {:.3} m/s (initial {:.3}), falls {} \
              (initial {}), foot slip {:.3} m/s, max tilt {:.1} deg",
             eval.episodes,
@@ -194,16 +147,21 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
             eval.max_tilt_deg
         );
         for r in &eval.robustness {
-            eprintln!(
-                "  robustness {:<22} speed {:.3} m/s, falls {}",
+            message.push_str(&format!(
+                "\n  robustness {:<22} speed {:.3} m/s, falls {}",
                 r.setting, r.speed_m_s, r.falls
-            );
+            ));
         }
-        eprintln!(
-            "wrote {} in {:.1} s",
-            dir.display(),
-            started.elapsed().as_secs_f64()
-        );
+        Ok(TaskReport {
+            held_out: [before.objective, after.objective],
+            eval: serde_json::to_value(&eval)?,
+            files: vec![(run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?)],
+            message,
+        })
     }
-    Ok(())
+}
+
+/// Runs `kestrel gait`.
+pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
+    search::run::<Gait>(args)
 }
