@@ -311,6 +311,10 @@ impl Objective for HoverTask {
             steps: u64::from(e.steps),
         }
     }
+
+    fn as_exploring(&self) -> Option<&dyn kestrel_optim::ExploringObjective> {
+        Some(self) // lr-action: see tasks::hover_explore
+    }
 }
 
 /// The held-out metrics of one parameter vector.

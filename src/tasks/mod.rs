@@ -1,6 +1,7 @@
 //! The tasks kestrel searches: each a config, an objective and its metrics.
 
 pub mod hover;
+pub mod hover_explore;
 
 use serde::{Deserialize, Serialize};
 
