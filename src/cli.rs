@@ -22,6 +22,8 @@ pub enum Command {
     Hover(SearchArgs),
     /// Score saved parameters on held-out scenarios.
     Eval(EvalArgs),
+    /// Study the gradient estimators' error against the rollout budget on the hover task.
+    Gradient(GradientArgs),
 }
 
 /// Arguments of a search command (`hover`, `gait`).
@@ -68,4 +70,30 @@ pub struct EvalArgs {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Arguments of `kestrel gradient`.
+#[derive(Debug, Args)]
+pub struct GradientArgs {
+    /// The study config (TOML, `task = "gradient"`).
+    #[arg(long, value_name = "FILE")]
+    pub config: PathBuf,
+    /// Directory for study.json and study.svg (default: runs/gradient-<UTC time>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Override a config key by its dotted path; VALUE is parsed as TOML.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<Override>,
+    /// Worker threads for rollouts (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the report as JSON (`{reference, rows, fits}`) on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Overwrite a completed study in --out.
+    #[arg(long)]
+    pub force: bool,
+    /// Print no progress, only the result and errors.
+    #[arg(long)]
+    pub quiet: bool,
 }

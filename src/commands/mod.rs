@@ -1,6 +1,7 @@
 //! One module per command; each turns validated arguments into a result.
 
 pub mod eval;
+pub mod gradient;
 pub mod hover;
 pub mod search;
 
