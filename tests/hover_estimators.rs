@@ -1,0 +1,143 @@
+//! Every estimator on the hover task: the per-estimator configs load and validate, the
+//! lr-action score agrees with finite differences, and `kestrel hover` runs lr-action.
+
+use std::path::Path;
+use std::process::Command;
+
+use kestrel::config::load;
+use kestrel::optim::linalg::cosine;
+use kestrel::optim::prelude::*;
+use kestrel::tasks::hover::{HoverRunConfig, HoverTask};
+use kestrel_policies::WEAK_BASELINE;
+
+const METHODS: [&str; 6] = [
+    "forward",
+    "central",
+    "regression",
+    "lr-action",
+    "lr-parameter",
+    "kohl-stone",
+];
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn every_estimator_config_loads_validates_and_names_its_method() {
+    for name in METHODS {
+        let path = root().join(format!("configs/hover-{name}.toml"));
+        let config: HoverRunConfig =
+            load(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(config.search.method.name(), name, "{}", path.display());
+        config.task_instance().expect("the task builds");
+        // Every variant keeps the default config's environment: the estimators are compared
+        // on the same helicopter.
+        let default: HoverRunConfig = load(&root().join("configs/hover.toml"), &[]).unwrap();
+        assert_eq!(config.env, default.env, "{name}");
+        assert_eq!(config.eval, default.eval, "{name}");
+    }
+}
+
+/// A 10 s hover episode: short enough for many explorations, long enough for the gains to
+/// matter.
+fn short_task() -> HoverTask {
+    let config: HoverRunConfig = toml::from_str(
+        r#"
+        task = "hover"
+        [env]
+        episode_steps = 100
+        "#,
+    )
+    .unwrap();
+    config.task_instance().unwrap()
+}
+
+fn estimate(method: Method, episodes: usize, perturbations: usize, iteration: u64) -> Vec<f64> {
+    let task = short_task();
+    let space = ParamSpace::new(HoverTask::scale()).unwrap();
+    let settings = EstimatorSettings {
+        method,
+        seeding: Seeding::Fixed,
+        episodes,
+        eps: 0.01,
+        perturbations,
+        sigma: 0.01,
+    };
+    let eval = Evaluator::new(2).unwrap();
+    let est = Estimator::new(settings)
+        .estimate(
+            &eval,
+            &task,
+            &space,
+            &WEAK_BASELINE,
+            &SeedStreams::new(9),
+            iteration,
+            false,
+        )
+        .unwrap();
+    space.to_scaled(&est.gradient)
+}
+
+/// With the same fixed scenarios, the mean lr-action estimate (exploration sigma 0.01 in
+/// control units) points where central differences of the deterministic return do: the
+/// pre-clip score is right, in sign and in size.
+#[test]
+fn lr_action_agrees_with_central_differences_on_hover() {
+    let episodes = 4;
+    let central = estimate(Method::Central, episodes, 0, 0);
+    let iterations = 8;
+    let mut mean = vec![0.0; 12];
+    for it in 0..iterations {
+        // Each iteration explores afresh; the fixed scenarios stay the same.
+        for (m, g) in mean
+            .iter_mut()
+            .zip(estimate(Method::LrAction, episodes, 64, it))
+        {
+            *m += g / iterations as f64;
+        }
+    }
+    let c = cosine(&mean, &central);
+    let ratio = mean.iter().map(|g| g * g).sum::<f64>().sqrt()
+        / central.iter().map(|g| g * g).sum::<f64>().sqrt();
+    eprintln!("lr-action vs central: cosine {c:.3}, norm ratio {ratio:.3}");
+    eprintln!("central   {central:.3?}\nlr-action {mean:.3?}");
+    assert!(c > 0.95, "cosine {c}");
+    assert!((0.8..1.25).contains(&ratio), "norm ratio {ratio}");
+}
+
+#[test]
+fn kestrel_hover_runs_lr_action() {
+    let dir = std::env::temp_dir().join(format!("kestrel-test-{}-lr-action", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = Command::new(env!("CARGO_BIN_EXE_kestrel"))
+        .args([
+            "hover",
+            "--config",
+            "configs/hover-lr-action.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--set",
+            "search.iterations=3",
+            "--set",
+            "search.episodes=2",
+            "--set",
+            "env.episode_steps=100",
+            "--set",
+            "eval.episodes=2",
+            "--threads",
+            "2",
+            "--quiet",
+        ])
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["method"], "lr-action");
+    assert_eq!(summary["iterations"], 3);
+    // 3 iterations of 2 scenarios x 4 explorations, plus theta scored on each iteration's 2.
+    assert_eq!(summary["rollouts"], 3 * (2 * 4 + 2));
+    std::fs::remove_dir_all(dir).unwrap();
+}
