@@ -2,6 +2,7 @@
 
 pub mod eval;
 pub mod gait;
+pub mod gradient;
 pub mod hover;
 pub mod inspect;
 pub mod replay;

@@ -2,6 +2,7 @@
 
 pub mod gait;
 pub mod hover;
+pub mod hover_explore;
 
 use serde::{Deserialize, Serialize};
 
