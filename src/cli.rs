@@ -68,6 +68,10 @@ pub struct SearchArgs {
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
+    /// Print the fully resolved config (the file, its defaults and every --set) as TOML and
+    /// exit without running.
+    #[arg(long, conflicts_with = "resume")]
+    pub print_config: bool,
 }
 
 /// Arguments of `kestrel eval`.

@@ -19,6 +19,7 @@ pub mod config;
 pub mod error;
 pub mod interrupt;
 pub mod plots;
+pub mod progress;
 pub mod replay;
 pub mod run_dir;
 pub mod tasks;

@@ -115,7 +115,15 @@ impl SearchTask for Hover {
         Ok(TaskReport {
             held_out: [before.objective, after.objective],
             eval: serde_json::to_value(&eval)?,
-            files: vec![(run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?)],
+            files: vec![
+                (run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?),
+                (
+                    "flight.svg",
+                    crate::plots::hover_flight_svg(&trajectory)
+                        .map_err(|e| anyhow::anyhow!("cannot draw the flight plot: {e}"))?
+                        .into_bytes(),
+                ),
+            ],
             message,
         })
     }

@@ -22,6 +22,7 @@ use crate::commands::thread_pool;
 use crate::config::{self, RunConfig};
 use crate::error::{InputError, Interrupted, Signal};
 use crate::interrupt::Interrupt;
+use crate::progress::Progress;
 use crate::run_dir::{self, DirState};
 
 /// What the shared search command needs from a task.
@@ -83,6 +84,15 @@ struct Prepared<T: SearchTask> {
 
 /// Runs `kestrel <task>` for task `T`.
 pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
+    if args.print_config {
+        let path = args
+            .config
+            .as_deref()
+            .ok_or_else(|| InputError::new("--print-config needs --config FILE"))?;
+        let config: T::Config = config::load(path, &args.overrides)?;
+        print!("{}", toml::to_string(&config)?);
+        return Ok(());
+    }
     let started = Instant::now();
     // Install first: from here on a signal stops the run cleanly instead of killing it.
     let interrupt = Interrupt::install()
@@ -123,6 +133,7 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
     let first = search.state().iteration;
     let total = search_config.iterations;
     let mut failure: Option<anyhow::Error> = None;
+    let mut progress = Progress::new(total, first, args.quiet);
     let mut last_sync = Instant::now();
     let note = |signal: Signal| {
         format!(
@@ -171,9 +182,7 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
                 failure = Some(e);
                 return Control::Stop;
             }
-            if !args.quiet {
-                progress(record, total, first, session.elapsed().as_secs_f64());
-            }
+            progress.update(record, session.elapsed().as_secs_f64());
             if interrupt.requested().is_some() {
                 Control::Stop
             } else {
@@ -182,6 +191,7 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
         })
         }
     })?;
+    progress.finish();
     if let Some(e) = failure {
         return Err(e);
     }
@@ -305,23 +315,6 @@ const SYNC_SECONDS: f64 = 10.0;
 /// Rollouts scored with the failure penalty: ended early by the task or diverged.
 fn failed(counts: &RolloutCounts) -> u64 {
     counts.terminated + counts.diverged
-}
-
-fn progress(record: &kestrel_optim::IterationRecord, total: u64, first: u64, elapsed: f64) {
-    let done = record.iteration + 1;
-    let this_session = (done - first) as f64;
-    let left = elapsed / this_session * (total - done) as f64;
-    let failed = record.terminated + record.diverged;
-    let failed = if failed > 0 {
-        format!("  failed {failed}")
-    } else {
-        String::new()
-    };
-    eprintln!(
-        "iteration {done:>4}/{total}  objective {:>12.4}  |grad| {:>9.3e}  rollouts {:>7}  \
-         {:>6.1} s  ~{left:.0} s left{failed}",
-        record.objective, record.gradient_norm, record.rollouts, record.seconds
-    );
 }
 
 /// A new run from `--config` and `--set`.
@@ -615,6 +608,7 @@ mod tests {
             threads: Some(2),
             force: false,
             quiet: true,
+            print_config: false,
         };
         run::<Toy>(&args).unwrap();
         let summary: serde_json::Value =
