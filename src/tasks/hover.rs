@@ -8,8 +8,8 @@ use kestrel_policies::{
     HOVER_PARAM_NAMES, HOVER_PARAM_SCALE, HoverController, HoverControllerConfig, Policy,
     WEAK_BASELINE,
 };
-use kestrel_sim::Env;
 use kestrel_sim::helicopter::{FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig};
+use kestrel_sim::{Env, EnvPool};
 use serde::{Deserialize, Serialize};
 
 use crate::config::{RunConfig, Task, resolve};
@@ -197,10 +197,14 @@ pub struct HoverTrajectoryRow {
 /// The hover task: the 12-parameter controller flying the rapier helicopter.
 ///
 /// It is an [`Objective`]: parameters and a scenario seed in, the episode return out.
+/// Its rollouts reuse environments from a pool (one world per concurrent worker, built on
+/// first use), which reset restores exactly, so results never depend on which worker or
+/// which environment flew them.
 pub struct HoverTask {
     body: HelicopterBody,
     env: HoverEnvConfig,
     controller: HoverControllerConfig,
+    pool: EnvPool<HoverEnv>,
 }
 
 impl HoverTask {
@@ -210,11 +214,21 @@ impl HoverTask {
         env: HoverEnvConfig,
         controller: HoverControllerConfig,
     ) -> Result<Self, kestrel_sim::InvalidValue> {
-        env.validate()?;
+        // Building one environment checks everything HoverEnv::new checks (the ground
+        // against the airframe's reach too); it becomes the pool's first.
+        let first = HoverEnv::new(&body, env.clone())?;
+        let pool = {
+            let (body, env) = (body.clone(), env.clone());
+            EnvPool::new(move || {
+                HoverEnv::new(&body, env.clone()).expect("the same config built an env before")
+            })
+        };
+        pool.put(first);
         Ok(Self {
             body,
             env,
             controller,
+            pool,
         })
     }
 
@@ -235,15 +249,31 @@ impl HoverTask {
         HoverEnv::new(&self.body, self.env.clone()).expect("config validated in HoverTask::new")
     }
 
+    /// Runs `f` on one of the task's reusable environments (built on first use, then kept):
+    /// the cheap way to fly many episodes. `f` must `reset` it before stepping.
+    pub fn with_env<R>(&self, f: impl FnOnce(&mut HoverEnv) -> R) -> R {
+        self.pool.with(f)
+    }
+
     /// Flies one episode of `params` on scenario `seed`, optionally recording each step.
     pub fn episode(
         &self,
         params: &[f64],
         seed: u64,
+        record: Option<&mut Vec<HoverTrajectoryRow>>,
+    ) -> HoverEpisode {
+        self.with_env(|env| self.fly(env, params, seed, record))
+    }
+
+    /// [`episode`](Self::episode) on a given environment.
+    pub fn fly(
+        &self,
+        env: &mut HoverEnv,
+        params: &[f64],
+        seed: u64,
         mut record: Option<&mut Vec<HoverTrajectoryRow>>,
     ) -> HoverEpisode {
         let controller = self.controller(params);
-        let mut env = self.env();
         let mut obs = env.reset(seed);
         let mut out = HoverEpisode::default();
         loop {
@@ -255,7 +285,7 @@ impl HoverTask {
                 out.sum_squared_position_m2 += env.state().position_error.norm_squared();
             }
             if let Some(rows) = record.as_deref_mut() {
-                rows.push(trajectory_row(&env, &action, step.reward));
+                rows.push(trajectory_row(env, &action, step.reward));
             }
             obs = step.observation;
             if step.terminated || step.truncated {
@@ -359,4 +389,38 @@ pub fn named_params(params: &[f64]) -> Vec<(&'static str, f64)> {
         .copied()
         .zip(params.iter().copied())
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pooled_episodes_match_fresh_environments_on_any_thread_count() {
+        let task = HoverTask::new(
+            HelicopterBody::bundled(),
+            HoverEnvConfig::default(),
+            HoverControllerConfig::default(),
+        )
+        .unwrap();
+        let seeds: Vec<u64> = (0..8).collect();
+        let fresh: Vec<HoverEpisode> = seeds
+            .iter()
+            .map(|&s| task.fly(&mut task.env(), &WEAK_BASELINE, s, None))
+            .collect();
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let pooled: Vec<HoverEpisode> = pool.install(|| {
+                use rayon::prelude::*;
+                seeds
+                    .par_iter()
+                    .map(|&s| task.episode(&WEAK_BASELINE, s, None))
+                    .collect()
+            });
+            assert_eq!(pooled, fresh, "{threads} threads");
+        }
+    }
 }

@@ -2,11 +2,14 @@
 //!
 //! - [`helicopter`]: the published XCell hover model as one rapier rigid body loaded from URDF.
 //! - [`Env`]: the Gymnasium-like interface every task implements.
+//! - [`EnvPool`]: environments built once per worker and reused across rollouts.
 
 mod config_error;
 pub mod env;
 pub mod helicopter;
+mod pool;
 pub mod seeding;
 
 pub use config_error::InvalidValue;
 pub use env::{Env, Step};
+pub use pool::EnvPool;

@@ -22,6 +22,11 @@ pub struct HoverEnvConfig {
     pub start_offset_m: [f64; 3],
     /// The starting attitude as roll, pitch, yaw, degrees (zero: level, facing north).
     pub start_rpy_deg: [f64; 3],
+    /// How far below the target the ground is, metres. The default (25 m) lies beyond the
+    /// crash box's 20 m, so it never matters to a hovering helicopter; a helicopter that
+    /// descends onto it (`crash.check_altitude = false`) collides with it through rapier's
+    /// full pipeline.
+    pub ground_depth_m: f64,
     /// The identified XCell Tempest hover dynamics.
     pub model: XCellModel,
     /// Gust noise added to the accelerations.
@@ -42,6 +47,7 @@ impl Default for HoverEnvConfig {
             target_m: [0.0; 3],
             start_offset_m: [0.0; 3],
             start_rpy_deg: [0.0; 3],
+            ground_depth_m: 25.0,
             model: XCellModel::default(),
             gusts: GustConfig::default(),
             wind: WindConfig::default(),
@@ -74,6 +80,7 @@ impl HoverEnvConfig {
                 finite(&format!("{key}[{i}]"), *v)?;
             }
         }
+        positive("ground_depth_m", self.ground_depth_m)?;
         self.model.validate().map_err(|e| e.within("model"))?;
         self.gusts.validate().map_err(|e| e.within("gusts"))?;
         self.wind.validate().map_err(|e| e.within("wind"))?;
@@ -87,7 +94,8 @@ impl HoverEnvConfig {
 pub enum Integrator {
     /// rapier's own public integration functions on the one free body (forces, gyroscopic
     /// term, velocity integration), without the constraint solver's fixed costs. Exact for
-    /// a body that touches nothing, which a hovering helicopter never does.
+    /// a body that touches nothing, which is why any substep in which the airframe could
+    /// reach the ground is stepped by the full pipeline instead.
     Direct,
     /// rapier's full `PhysicsPipeline::step`: broad phase, solver, CCD.
     Pipeline,
@@ -334,6 +342,12 @@ impl CrashConfig {
             ));
         }
         Ok(())
+    }
+
+    /// The tilt bound as the smallest allowed |q_w| of the attitude quaternion,
+    /// `cos(max_tilt / 2)`.
+    pub fn min_abs_qw(&self) -> f64 {
+        (self.max_tilt_deg / 2.0).to_radians().cos()
     }
 
     /// The cost of one step spent crashed: the worst cost a flying helicopter can score in

@@ -7,6 +7,7 @@ use super::body::HelicopterBody;
 use super::config::{HoverEnvConfig, Integrator};
 use super::disturbance::{Gusts, Wind};
 use super::flight::{FlightState, HoverObservation};
+use super::world::{HeliWorld, PhysicsPath};
 use crate::config_error::InvalidValue;
 use crate::env::{Env, Step};
 
@@ -43,74 +44,76 @@ pub type HoverAction = [f64; 4];
 /// ```
 pub struct HoverEnv {
     config: HoverEnvConfig,
-    world: PhysicsWorld,
-    handle: RigidBodyHandle,
+    world: HeliWorld,
     mass_kg: f64,
     inertia_kg_m2: Matrix3<f64>,
     crash_penalty_per_step: f64,
+    /// The crash rule's tilt bound as the smallest allowed |q_w|, computed once: a cosine
+    /// every substep cost as much as the rest of the crash rule.
+    crash_tilt_cos: f64,
     gusts: Gusts,
     wind: Wind,
     steps_done: u32,
+    pipeline_substeps: u32,
     status: FlightStatus,
 }
 
 impl HoverEnv {
     /// An environment flying `body` under `config`.
+    ///
+    /// The rapier world is built here, once; [`reset`](Env::reset) restores it, so one
+    /// environment can fly any number of episodes, each as if in a fresh world.
     pub fn new(body: &HelicopterBody, config: HoverEnvConfig) -> Result<Self, InvalidValue> {
         config.validate()?;
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, config.model.gravity as f32);
-        world.integration_parameters.dt = config.substep_s() as f32;
-        let i = body.inertia_kg_m2.map(|v| v as f32);
-        let mass_props = MassProperties::with_inertia_matrix(
-            Vector::ZERO,
-            body.mass_kg as f32,
-            Matrix::from_cols_array(&[
-                i[(0, 0)],
-                i[(1, 0)],
-                i[(2, 0)],
-                i[(0, 1)],
-                i[(1, 1)],
-                i[(2, 1)],
-                i[(0, 2)],
-                i[(1, 2)],
-                i[(2, 2)],
-            ]),
+        let ground_z = config.target_m[2] + config.ground_depth_m;
+        let world = HeliWorld::new(
+            body,
+            config.model.gravity as f32,
+            config.substep_s() as f32,
+            ground_z as f32,
         );
-        let rigid_body = RigidBodyBuilder::dynamic()
-            .additional_mass_properties(mass_props)
-            .can_sleep(false)
-            .build();
-        let handle = world.insert_body(rigid_body);
-        for (shape, pose) in &body.shapes {
-            // Mass comes from the URDF's inertials alone, so the shapes carry none.
-            let collider = ColliderBuilder::new(shape.clone())
-                .position(*pose)
-                .density(0.0)
-                .build();
-            world.insert_collider(collider, Some(handle));
+        let start_z = config.target_m[2] + config.start_offset_m[2];
+        if start_z + f64::from(world.reach_m()) >= ground_z {
+            return Err(InvalidValue::new(
+                "ground_depth_m",
+                format!(
+                    "deep enough that the helicopter starts above the ground (its shapes reach \
+                     {:.2} m from its centre of mass; got {} m below the target, start \
+                     {} m below it)",
+                    world.reach_m(),
+                    config.ground_depth_m,
+                    config.start_offset_m[2]
+                ),
+            ));
         }
-        // The pipeline would compute the mass properties on its first step; the direct
-        // integrator never runs it, so compute them now.
-        let PhysicsWorld {
-            bodies, colliders, ..
-        } = &mut world;
-        bodies[handle].recompute_mass_properties_from_colliders(colliders);
         let crash_penalty_per_step = config.crash.penalty_per_step();
+        let crash_tilt_cos = config.crash.min_abs_qw();
         let mut env = Self {
             config,
             world,
-            handle,
             mass_kg: body.mass_kg,
             inertia_kg_m2: body.inertia_kg_m2,
             crash_penalty_per_step,
+            crash_tilt_cos,
             gusts: Gusts::new(0),
             wind: Wind::Still,
             steps_done: 0,
+            pipeline_substeps: 0,
             status: FlightStatus::Flying,
         };
         env.reset(0);
         Ok(env)
+    }
+
+    /// Physics substeps of this episode that ran through rapier's full pipeline (every one
+    /// with `integrator = "pipeline"`; with `"direct"`, those near the ground).
+    pub fn pipeline_substeps(&self) -> u32 {
+        self.pipeline_substeps
+    }
+
+    /// Constraint solver iterations of the pipeline steps.
+    pub fn solver_iterations(&self) -> usize {
+        self.world.solver_iterations()
     }
 
     /// The settings this environment runs with.
@@ -140,7 +143,7 @@ impl HoverEnv {
 
     /// The current state, relative to the target.
     pub fn state(&self) -> FlightState {
-        let body = &self.world.bodies[self.handle];
+        let body = self.world.body();
         let p = body.translation();
         let v = body.linvel();
         let w = body.angvel();
@@ -178,9 +181,9 @@ impl HoverEnv {
         )
     }
 
-    /// One physics substep at time `t` under `action` (already clipped).
-    fn substep(&mut self, t: f64, action: HoverAction) {
-        let state = self.state();
+    /// One physics substep at time `t` under `action` (already clipped), from `state`
+    /// (what [`state`](Self::state) returns now: the caller has it from the last check).
+    fn substep(&mut self, t: f64, action: HoverAction, state: &FlightState) {
         let to_body = state.attitude.inverse();
         let [wind_n, wind_e] = self.wind.at(t);
         let body_wind = to_body * Vector3::new(wind_n, wind_e, 0.0);
@@ -196,42 +199,10 @@ impl HoverEnv {
         let torque = state.attitude * (self.inertia_kg_m2 * Vector3::from(angular));
         let force = Vector::new(force.x as f32, force.y as f32, force.z as f32);
         let torque = Vector::new(torque.x as f32, torque.y as f32, torque.z as f32);
-        match self.config.integrator {
-            Integrator::Pipeline => {
-                let body = &mut self.world.bodies[self.handle];
-                // rapier keeps user forces until reset: replace, never accumulate.
-                body.reset_forces(false);
-                body.reset_torques(false);
-                body.add_force(force, false);
-                body.add_torque(torque, false);
-                self.world.step();
-            }
-            Integrator::Direct => self.integrate_directly(force, torque),
+        let allow_direct = self.config.integrator == Integrator::Direct;
+        if self.world.advance(force, torque, allow_direct) == PhysicsPath::Pipeline {
+            self.pipeline_substeps += 1;
         }
-    }
-
-    /// One substep through rapier's public integration functions, in the pipeline's order:
-    /// forces (with gravity) into velocities, the gyroscopic correction of the angular
-    /// velocity, then the pose from the new velocities (semi-implicit Euler).
-    fn integrate_directly(&mut self, force: Vector, torque: Vector) {
-        let dt = self.world.integration_parameters.dt;
-        let gravity = self.world.gravity;
-        let body = &mut self.world.bodies[self.handle];
-        let mprops = body.mass_properties();
-        let mut forces = RigidBodyForces {
-            user_force: force,
-            user_torque: torque,
-            ..RigidBodyForces::default()
-        };
-        forces.compute_effective_force_and_torque(gravity, mprops.effective_mass());
-        let vels = forces.integrate(dt, body.vels(), mprops);
-        body.set_vels(vels, false);
-        let vels = RigidBodyVelocity::new(vels.linvel, body.angvel_with_gyroscopic_forces(dt));
-        let mut pose = vels.integrate(dt, body.position(), &body.local_center_of_mass());
-        // Without renormalising, the quaternion drifts and the gyroscopic term goes wrong.
-        pose.rotation = pose.rotation.normalize();
-        body.set_vels(vels, false);
-        body.set_position(pose, false);
     }
 }
 
@@ -241,11 +212,8 @@ impl Env for HoverEnv {
 
     fn reset(&mut self, seed: u64) -> HoverObservation {
         let pose = self.start_pose();
-        let body = &mut self.world.bodies[self.handle];
-        body.set_position(pose, true);
-        body.set_vels(RigidBodyVelocity::zero(), true);
-        body.reset_forces(true);
-        body.reset_torques(true);
+        self.world.reset(pose);
+        self.pipeline_substeps = 0;
         self.gusts = Gusts::new(seed);
         self.wind = Wind::sample(&self.config.wind, seed);
         self.steps_done = 0;
@@ -271,12 +239,12 @@ impl Env for HoverEnv {
         let mut state = self.state();
         // The crash rule is checked after every physics substep, as published.
         for k in 0..self.config.substeps {
-            self.substep(t0 + f64::from(k) * dt, action);
+            self.substep(t0 + f64::from(k) * dt, action, &state);
             state = self.state();
             if !state.is_finite() {
                 return self.end(FlightStatus::Diverged, remaining);
             }
-            if state.crashed(&self.config.crash) {
+            if state.crashed_within(&self.config.crash, self.crash_tilt_cos) {
                 return self.end(FlightStatus::Crashed, remaining);
             }
         }
@@ -305,5 +273,127 @@ impl HoverEnv {
             terminated: true,
             truncated: false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Ground 3 m below the target, and a crash rule loose enough that only the ground can
+    /// stop a falling helicopter.
+    fn low_ground(integrator: Integrator) -> HoverEnvConfig {
+        let mut config = HoverEnvConfig {
+            integrator,
+            ground_depth_m: 3.0,
+            episode_steps: 40,
+            ..HoverEnvConfig::default()
+        };
+        config.gusts.scale = 0.0;
+        config.crash.check_altitude = false;
+        config.crash.max_velocity_m_s = 100.0;
+        config.crash.max_rate_rad_s = 100.0;
+        config.crash.max_tilt_deg = 179.0;
+        config
+    }
+
+    const HOVER: HoverAction = [0.02, 0.0, 0.0, 9.81 / 42.15];
+    /// No collective: the helicopter falls.
+    const DROP: HoverAction = [0.0; 4];
+
+    /// Flies `action` for the whole episode: each step's position (exact f32 bits) and
+    /// whether it ran to the end.
+    fn fly(env: &mut HoverEnv, seed: u64, action: HoverAction) -> (Vec<[u32; 3]>, bool) {
+        env.reset(seed);
+        let mut positions = Vec::new();
+        loop {
+            let step = env.step(&action);
+            let p = env.world.body().translation();
+            positions.push([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]);
+            if step.terminated || step.truncated {
+                return (positions, step.truncated);
+            }
+        }
+    }
+
+    #[test]
+    fn a_helicopter_dropping_onto_the_ground_switches_to_the_pipeline_and_lands_on_it() {
+        for integrator in [Integrator::Direct, Integrator::Pipeline] {
+            let config = low_ground(integrator);
+            let ground_z = config.ground_depth_m as f32;
+            let mut env = HoverEnv::new(&HelicopterBody::bundled(), config).unwrap();
+            let (positions, completed) = fly(&mut env, 1, DROP);
+            assert!(
+                completed,
+                "{integrator:?}: the loose crash rule never fired"
+            );
+            // Falling 4 s from rest would take it ~70 m down; the ground stops it at 3 m.
+            let lowest = positions
+                .iter()
+                .map(|p| f32::from_bits(p[2]))
+                .fold(f32::MIN, f32::max);
+            let z = env.world.body().translation().z;
+            let vz = env.world.body().linvel().z;
+            assert!(
+                lowest < ground_z,
+                "{integrator:?}: fell through, z = {lowest}"
+            );
+            assert!(
+                z > ground_z - env.world.reach_m() - 0.1,
+                "{integrator:?}: resting above its shapes' reach: z = {z}"
+            );
+            assert!(vz.abs() < 0.5, "{integrator:?}: still moving at {vz} m/s");
+            let substeps = 40 * env.config().substeps;
+            match integrator {
+                Integrator::Pipeline => assert_eq!(env.pipeline_substeps(), substeps),
+                // It starts airborne on the direct path, then the pipeline takes over.
+                Integrator::Direct => {
+                    let n = env.pipeline_substeps();
+                    assert!(n > 0 && n < substeps, "{n} pipeline substeps");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_hovering_helicopter_stays_on_the_direct_path() {
+        let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default()).unwrap();
+        let (positions, _) = fly(&mut env, 2, HOVER);
+        assert!(positions.len() > 10);
+        assert_eq!(env.pipeline_substeps(), 0);
+    }
+
+    #[test]
+    fn a_reused_env_flies_exactly_what_a_fresh_one_does() {
+        let body = HelicopterBody::bundled();
+        for integrator in [Integrator::Direct, Integrator::Pipeline] {
+            let mut config = low_ground(integrator);
+            config.gusts.scale = 1.0;
+            let fresh = |seed, action| {
+                let mut env = HoverEnv::new(&body, config.clone()).unwrap();
+                fly(&mut env, seed, action)
+            };
+            let mut reused = HoverEnv::new(&body, config.clone()).unwrap();
+            // Landings leave contacts and solver warm starts behind; reset must drop them.
+            for (seed, action) in [(5, DROP), (6, HOVER), (5, DROP), (7, DROP), (6, HOVER)] {
+                assert_eq!(
+                    fly(&mut reused, seed, action),
+                    fresh(seed, action),
+                    "{integrator:?}, seed {seed}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_ground_above_the_start_is_refused() {
+        let config = HoverEnvConfig {
+            ground_depth_m: 0.1,
+            ..HoverEnvConfig::default()
+        };
+        let e = HoverEnv::new(&HelicopterBody::bundled(), config)
+            .err()
+            .expect("refused");
+        assert_eq!(e.key, "ground_depth_m");
     }
 }

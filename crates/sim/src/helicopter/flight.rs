@@ -47,29 +47,48 @@ impl FlightState {
     /// Whether the published crash rule (with kestrel's altitude check) is violated, or the
     /// state is not finite.
     pub fn crashed(&self, limits: &CrashConfig) -> bool {
+        self.crashed_within(limits, limits.min_abs_qw())
+    }
+
+    /// [`crashed`](Self::crashed) with the tilt bound given as `min_abs_qw`
+    /// ([`CrashConfig::min_abs_qw`]), which a caller checking every substep computes once.
+    pub fn crashed_within(&self, limits: &CrashConfig, min_abs_qw: f64) -> bool {
+        // Written out component by component: this runs every substep, and the iterator
+        // form cost as much as a third of the direct integration itself.
         let p = &self.position_error;
-        let out_of_box = p.x.abs() > limits.max_position_m
-            || p.y.abs() > limits.max_position_m
-            || (limits.check_altitude && p.z.abs() > limits.max_position_m);
-        let too_fast = self
-            .velocity
-            .iter()
-            .any(|v| v.abs() > limits.max_velocity_m_s);
-        let spinning = self
-            .body_rate
-            .iter()
-            .any(|r| r.abs() > limits.max_rate_rad_s);
-        let tilt_limit = (limits.max_tilt_deg / 2.0).to_radians().cos();
-        let tilted = self.attitude.quaternion().w.abs() < tilt_limit;
+        let max_p = limits.max_position_m;
+        let out_of_box =
+            p.x.abs() > max_p || p.y.abs() > max_p || (limits.check_altitude && p.z.abs() > max_p);
+        let v = &self.velocity;
+        let max_v = limits.max_velocity_m_s;
+        let too_fast = v.x.abs() > max_v || v.y.abs() > max_v || v.z.abs() > max_v;
+        let r = &self.body_rate;
+        let max_r = limits.max_rate_rad_s;
+        let spinning = r.x.abs() > max_r || r.y.abs() > max_r || r.z.abs() > max_r;
+        let tilted = self.attitude.quaternion().w.abs() < min_abs_qw;
         !self.is_finite() || out_of_box || too_fast || spinning || tilted
     }
 
     /// Every component is a finite number (a diverged simulation is not).
     pub fn is_finite(&self) -> bool {
-        self.position_error.iter().all(|v| v.is_finite())
-            && self.velocity.iter().all(|v| v.is_finite())
-            && self.body_rate.iter().all(|v| v.is_finite())
-            && self.attitude.coords.iter().all(|v| v.is_finite())
+        let q = &self.attitude.coords;
+        [
+            self.position_error.x,
+            self.position_error.y,
+            self.position_error.z,
+            self.velocity.x,
+            self.velocity.y,
+            self.velocity.z,
+            self.body_rate.x,
+            self.body_rate.y,
+            self.body_rate.z,
+            q.x,
+            q.y,
+            q.z,
+            q.w,
+        ]
+        .iter()
+        .all(|c| c.is_finite())
     }
 
     /// The body-frame observation the controller sees, clipped as published.

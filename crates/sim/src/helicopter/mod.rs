@@ -5,6 +5,7 @@ mod config;
 mod disturbance;
 mod env;
 mod flight;
+mod world;
 
 pub use body::{BUNDLED_URDF, BodyError, HelicopterBody};
 pub use config::{
@@ -13,3 +14,4 @@ pub use config::{
 pub use disturbance::{Gusts, Wind};
 pub use env::{FlightStatus, HoverAction, HoverEnv};
 pub use flight::{FlightState, HoverObservation};
+pub use world::PhysicsPath;
