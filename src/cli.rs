@@ -22,6 +22,8 @@ pub enum Command {
     Hover(SearchArgs),
     /// Score saved parameters on held-out scenarios.
     Eval(EvalArgs),
+    /// Measure simulator and rollout throughput.
+    Bench(BenchArgs),
 }
 
 /// Arguments of a search command (`hover`, `gait`).
@@ -63,6 +65,21 @@ pub struct EvalArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<Override>,
     /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `kestrel bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Measurement rounds; every figure is the median over them (each round measures
+    /// everything once, interleaved, so a noisy neighbour hits all figures alike).
+    #[arg(long, value_name = "N", default_value_t = 7, value_parser = clap::value_parser!(u16).range(1..))]
+    pub rounds: u16,
+    /// Threads for the all-threads figures (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
     /// Print the result as JSON.

@@ -1,5 +1,6 @@
 //! One module per command; each turns validated arguments into a result.
 
+pub mod bench;
 pub mod eval;
 pub mod hover;
 pub mod search;
