@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod eval;
 pub mod hover;
+pub mod replay;
 pub mod search;
 
 use std::sync::Arc;
