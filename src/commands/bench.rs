@@ -5,12 +5,15 @@
 //! lasted; the figures are medians over the rounds, and the parallel efficiency is the
 //! median of each round's own ratio (n-thread and 1-thread batches measured back to back).
 
+pub mod quad;
+
 use std::time::Instant;
 
 use kestrel_optim::Evaluator;
 use kestrel_policies::{HoverController, HoverControllerConfig, Policy, WEAK_BASELINE};
-use kestrel_sim::Env;
 use kestrel_sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig, Integrator};
+use kestrel_sim::quadruped::QuadrupedConfig;
+use kestrel_sim::{Env, EnvPool};
 use serde_json::json;
 
 use crate::cli::BenchArgs;
@@ -24,6 +27,10 @@ const PIPELINE_EPISODES: u64 = 6;
 /// Rollouts per batch for the rollout rates: enough per thread that the last rollout to
 /// finish costs little idle time.
 const BATCH_ROLLOUTS: u64 = 96;
+/// Quadruped episodes per round for the step rates (8 s, 1600 physics steps each).
+const QUAD_EPISODES: u64 = 1;
+/// Gait rollouts per batch: each is 8 s of trotting, a few tenths of a second to simulate.
+const GAIT_BATCH_ROLLOUTS: u64 = 8;
 
 /// One round's measurements.
 #[derive(Clone, Copy, Debug, Default)]
@@ -32,6 +39,10 @@ struct Round {
     heli_pipeline: f64,
     rollouts_1t: f64,
     rollouts_nt: f64,
+    quad_trot: f64,
+    quad_stand: f64,
+    gait_1t: f64,
+    gait_nt: f64,
 }
 
 /// Runs `kestrel bench`.
@@ -60,6 +71,18 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let all = Evaluator::new(threads)?;
     let seeds: Vec<u64> = (0..BATCH_ROLLOUTS).collect();
 
+    let quad_config = QuadrupedConfig::default();
+    let mut walker = quad::Walker::new(&quad_config)?;
+    let walkers = {
+        let config = quad_config.clone();
+        EnvPool::new(move || quad::Walker::new(&config).expect("the same config built one"))
+    };
+    let one_pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let all_pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    let gait_seeds: Vec<u64> = (0..GAIT_BATCH_ROLLOUTS).collect();
+
     // Warm-up: fills every evaluator thread's environment pool and the caches.
     let reference = one.evaluate(&task, &WEAK_BASELINE, &seeds);
     let parallel = all.evaluate(&task, &WEAK_BASELINE, &seeds);
@@ -69,6 +92,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "1-thread and {threads}-thread batches disagree: rollouts are not reproducible"
     );
     fly_episodes(&mut direct, 2)?;
+    quad::warm(&mut walker);
+    let (_, gait_reference) = quad::rollouts_per_s(&one_pool, &walkers, &gait_seeds);
+    let (_, gait_parallel) = quad::rollouts_per_s(&all_pool, &walkers, &gait_seeds);
+    let identical = identical && gait_reference == gait_parallel;
+    anyhow::ensure!(
+        identical,
+        "1-thread and {threads}-thread gait batches disagree: rollouts are not reproducible"
+    );
 
     let mut rounds = Vec::with_capacity(usize::from(args.rounds));
     for _ in 0..args.rounds {
@@ -79,6 +110,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         r.rollouts_1t = rollouts_per_s(&one, &task, &seeds);
         r.rollouts_nt = rollouts_per_s(&all, &task, &seeds);
         r.heli_pipeline = fly_episodes(&mut pipeline, PIPELINE_EPISODES)?;
+        r.quad_trot = quad::steps_per_s(&mut walker, QUAD_EPISODES, quad::Walker::trot);
+        r.gait_1t = quad::rollouts_per_s(&one_pool, &walkers, &gait_seeds).0;
+        r.gait_nt = quad::rollouts_per_s(&all_pool, &walkers, &gait_seeds).0;
+        r.quad_stand = quad::steps_per_s(&mut walker, QUAD_EPISODES, quad::Walker::stand);
         rounds.push(r);
     }
     let load_after = load_average();
@@ -92,6 +127,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         .iter()
         .map(|r| r.rollouts_nt / (threads as f64 * r.rollouts_1t))
         .collect();
+    let quad_trot = pick(|r| r.quad_trot);
+    let quad_stand = pick(|r| r.quad_stand);
+    let g1 = pick(|r| r.gait_1t);
+    let gn = pick(|r| r.gait_nt);
+    let gait_efficiency: Vec<f64> = rounds
+        .iter()
+        .map(|r| r.gait_nt / (threads as f64 * r.gait_1t))
+        .collect();
     let probe = HoverEnv::new(&body, config.clone())?;
     let out = json!({
         "heli_steps_per_s": median(&heli),
@@ -99,11 +142,16 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "hover_rollouts_per_s_1t": median(&r1),
         "hover_rollouts_per_s_nt": median(&rn),
         "parallel_efficiency": median(&efficiency),
-        "quad_steps_per_s": null,
-        "gait_rollouts_per_s_1t": null,
-        "gait_rollouts_per_s_nt": null,
+        "quad_steps_per_s": median(&quad_trot),
+        "quad_standing_steps_per_s": median(&quad_stand),
+        "gait_rollouts_per_s_1t": median(&g1),
+        "gait_rollouts_per_s_nt": median(&gn),
+        "gait_parallel_efficiency": median(&gait_efficiency),
         "notes": [
-            "quad_steps_per_s and gait_rollouts_per_s_*: the quadruped is not in this build yet",
+            "quad_steps_per_s: physics steps per second of the bundled Aibo trotting with the \
+             default gait on flat ground, contacts and the servo model on, one thread",
+            "gait rollouts: one 8 s trotting episode each, on worlds reused per worker",
+            "parallel_efficiency: hover; gait_parallel_efficiency: gait",
             "heli_steps_per_s: physics steps (0.01 s) per second of HoverEnv::step, one thread, \
              flying the weak baseline in the default gusts (hover model forces, crash rule and \
              controller included)",
@@ -122,6 +170,12 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "pipeline_episodes_per_round": PIPELINE_EPISODES,
             "batch_rollouts": BATCH_ROLLOUTS,
             "policy": "weak baseline",
+            "quad_dt_s": round6(quad_config.dt),
+            "quad_solver_iterations": quad_config.solver_iterations,
+            "quad_control_substeps": quad_config.control_substeps,
+            "quad_episode_s": round6(quad_config.episode_s),
+            "quad_episodes_per_round": QUAD_EPISODES,
+            "gait_batch_rollouts": GAIT_BATCH_ROLLOUTS,
         },
         "results_identical_across_threads": identical,
         "machine": {
@@ -135,6 +189,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "hover_rollouts_per_s_1t": r1,
             "hover_rollouts_per_s_nt": rn,
             "parallel_efficiency": efficiency,
+            "quad_steps_per_s": quad_trot,
+            "quad_standing_steps_per_s": quad_stand,
+            "gait_rollouts_per_s_1t": g1,
+            "gait_rollouts_per_s_nt": gn,
+            "gait_parallel_efficiency": gait_efficiency,
         },
     });
     if args.json {
@@ -179,6 +238,11 @@ fn rollouts_per_s(evaluator: &Evaluator, task: &HoverTask, seeds: &[u64]) -> f64
     let seconds = start.elapsed().as_secs_f64();
     std::hint::black_box(e);
     seeds.len() as f64 / seconds
+}
+
+/// An f32 setting as the decimal it was written as (0.005, not 0.004999999888241291).
+fn round6(x: f32) -> f64 {
+    (f64::from(x) * 1e6).round() / 1e6
 }
 
 /// The median of `values` (the mean of the middle two for an even count).
@@ -229,7 +293,26 @@ fn print_table(out: &serde_json::Value, threads: usize) {
         f("hover_rollouts_per_s_nt"),
         f("parallel_efficiency")
     );
-    println!("  quadruped                  not in this build yet");
+    println!(
+        "  quadruped, trotting        {:>12.0} steps/s   (dt {} s, {} solver iterations)",
+        f("quad_steps_per_s"),
+        s["quad_dt_s"],
+        s["quad_solver_iterations"]
+    );
+    println!(
+        "  quadruped, standing        {:>12.0} steps/s",
+        f("quad_standing_steps_per_s")
+    );
+    println!(
+        "  gait rollouts, 1 thread    {:>12.2} /s        ({} s each)",
+        f("gait_rollouts_per_s_1t"),
+        s["quad_episode_s"]
+    );
+    println!(
+        "  gait rollouts, {threads} threads   {:>12.2} /s        (parallel efficiency {:.3})",
+        f("gait_rollouts_per_s_nt"),
+        f("gait_parallel_efficiency")
+    );
     let m = &out["machine"];
     println!(
         "  load average before/after: {} / {} on {} cpus",
