@@ -5,6 +5,7 @@
 //! lasted; the figures are medians over the rounds, and the parallel efficiency is the
 //! median of each round's own ratio (n-thread and 1-thread batches measured back to back).
 
+mod cpu;
 pub mod quad;
 
 use std::time::Instant;
@@ -43,6 +44,11 @@ struct Round {
     quad_stand: f64,
     gait_1t: f64,
     gait_nt: f64,
+    /// CPU seconds per rollout (all threads of the process), where the system reports it.
+    cpu_1t: Option<f64>,
+    cpu_nt: Option<f64>,
+    gait_cpu_1t: Option<f64>,
+    gait_cpu_nt: Option<f64>,
 }
 
 /// Runs `kestrel bench`.
@@ -107,12 +113,24 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             heli_direct: fly_episodes(&mut direct, DIRECT_EPISODES)?,
             ..Round::default()
         };
+        let n = seeds.len() as f64;
+        let c0 = cpu::process_cpu_s();
         r.rollouts_1t = rollouts_per_s(&one, &task, &seeds);
+        let c1 = cpu::process_cpu_s();
         r.rollouts_nt = rollouts_per_s(&all, &task, &seeds);
+        let c2 = cpu::process_cpu_s();
+        r.cpu_1t = per_item(c0, c1, n);
+        r.cpu_nt = per_item(c1, c2, n);
         r.heli_pipeline = fly_episodes(&mut pipeline, PIPELINE_EPISODES)?;
         r.quad_trot = quad::steps_per_s(&mut walker, QUAD_EPISODES, quad::Walker::trot);
+        let n = gait_seeds.len() as f64;
+        let c0 = cpu::process_cpu_s();
         r.gait_1t = quad::rollouts_per_s(&one_pool, &walkers, &gait_seeds).0;
+        let c1 = cpu::process_cpu_s();
         r.gait_nt = quad::rollouts_per_s(&all_pool, &walkers, &gait_seeds).0;
+        let c2 = cpu::process_cpu_s();
+        r.gait_cpu_1t = per_item(c0, c1, n);
+        r.gait_cpu_nt = per_item(c1, c2, n);
         r.quad_stand = quad::steps_per_s(&mut walker, QUAD_EPISODES, quad::Walker::stand);
         rounds.push(r);
     }
@@ -127,6 +145,19 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         .iter()
         .map(|r| r.rollouts_nt / (threads as f64 * r.rollouts_1t))
         .collect();
+    // CPU time per rollout on 1 thread over that on n threads: 1 when parallelism adds no
+    // work (locks, spinning, cache traffic), whatever else runs on the machine.
+    let cpu_ratio = |f: fn(&Round) -> (Option<f64>, Option<f64>)| -> Option<Vec<f64>> {
+        rounds
+            .iter()
+            .map(|r| match f(r) {
+                (Some(one), Some(all)) => Some(one / all),
+                _ => None,
+            })
+            .collect()
+    };
+    let cpu_efficiency = cpu_ratio(|r| (r.cpu_1t, r.cpu_nt));
+    let gait_cpu_efficiency = cpu_ratio(|r| (r.gait_cpu_1t, r.gait_cpu_nt));
     let quad_trot = pick(|r| r.quad_trot);
     let quad_stand = pick(|r| r.quad_stand);
     let g1 = pick(|r| r.gait_1t);
@@ -147,7 +178,13 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "gait_rollouts_per_s_1t": median(&g1),
         "gait_rollouts_per_s_nt": median(&gn),
         "gait_parallel_efficiency": median(&gait_efficiency),
+        "parallel_cpu_efficiency": cpu_efficiency.as_deref().map(median),
+        "gait_parallel_cpu_efficiency": gait_cpu_efficiency.as_deref().map(median),
         "notes": [
+            "parallel_cpu_efficiency: CPU seconds per rollout on 1 thread over those on n \
+             threads (Linux schedstat); unlike the wall-clock efficiency it does not depend on \
+             other jobs taking cores; it is an upper bound on the wall-clock figure of an idle \
+             machine (which also pays for idle threads at the end of a batch)",
             "quad_steps_per_s: physics steps per second of the bundled Aibo trotting with the \
              default gait on flat ground, contacts and the servo model on, one thread",
             "gait rollouts: one 8 s trotting episode each, on worlds reused per worker",
@@ -194,6 +231,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "gait_rollouts_per_s_1t": g1,
             "gait_rollouts_per_s_nt": gn,
             "gait_parallel_efficiency": gait_efficiency,
+            "parallel_cpu_efficiency": cpu_efficiency,
+            "gait_parallel_cpu_efficiency": gait_cpu_efficiency,
         },
     });
     if args.json {
@@ -238,6 +277,11 @@ fn rollouts_per_s(evaluator: &Evaluator, task: &HoverTask, seeds: &[u64]) -> f64
     let seconds = start.elapsed().as_secs_f64();
     std::hint::black_box(e);
     seeds.len() as f64 / seconds
+}
+
+/// `(after - before) / n`, when both readings exist.
+fn per_item(before: Option<f64>, after: Option<f64>, n: f64) -> Option<f64> {
+    Some((after? - before?) / n)
 }
 
 /// An f32 setting as the decimal it was written as (0.005, not 0.004999999888241291).
@@ -312,6 +356,11 @@ fn print_table(out: &serde_json::Value, threads: usize) {
         "  gait rollouts, {threads} threads   {:>12.2} /s        (parallel efficiency {:.3})",
         f("gait_rollouts_per_s_nt"),
         f("gait_parallel_efficiency")
+    );
+    println!(
+        "  CPU time per rollout, 1 thread over {threads} threads: hover {:.3}, gait {:.3}",
+        f("parallel_cpu_efficiency"),
+        f("gait_parallel_cpu_efficiency")
     );
     let m = &out["machine"];
     println!(
