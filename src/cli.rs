@@ -28,6 +28,8 @@ pub enum Command {
     Gradient(GradientArgs),
     /// Show what the loader makes of a URDF: links, joints, mass, legs, warnings.
     Inspect(InspectArgs),
+    /// Measure simulator and rollout throughput.
+    Bench(BenchArgs),
     /// Write a self-contained HTML page replaying a run's evaluation episode in 3D.
     Replay(ReplayArgs),
 }
@@ -140,4 +142,19 @@ pub struct GradientArgs {
     /// Print no progress, only the result and errors.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// Arguments of `kestrel bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Measurement rounds; every figure is the median over them (each round measures
+    /// everything once, interleaved, so a noisy neighbour hits all figures alike).
+    #[arg(long, value_name = "N", default_value_t = 7, value_parser = clap::value_parser!(u16).range(1..))]
+    pub rounds: u16,
+    /// Threads for the all-threads figures (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -15,6 +15,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => commands::eval::run(args),
         Command::Gradient(args) => commands::gradient::run(args),
         Command::Inspect(args) => commands::inspect::run(args),
+        Command::Bench(args) => commands::bench::run(args),
         Command::Replay(args) => commands::replay::run(&args.run_dir, args.out.as_deref())
             .map(|page| println!("{}", page.display())),
     };

@@ -5,10 +5,12 @@
 //!   or rough ground.
 //! - [`urdf`]: URDF loading, validation, repair and leg discovery.
 //! - [`Env`]: the Gymnasium-like interface every task implements.
+//! - [`EnvPool`]: environments built once per worker and reused across rollouts.
 
 mod config_error;
 pub mod env;
 pub mod helicopter;
+mod pool;
 pub mod quadruped;
 pub mod seeding;
 pub mod terrain;
@@ -16,3 +18,4 @@ pub mod urdf;
 
 pub use config_error::InvalidValue;
 pub use env::{Env, Step};
+pub use pool::EnvPool;
