@@ -8,6 +8,8 @@
 //! - [`policies`] (kestrel-policies): the hover controller and the gait locus;
 //! - [`optim`] (kestrel-optim): estimators, seeding, batched parallel rollouts, the search.
 
+#![warn(missing_docs)]
+
 pub use kestrel_optim as optim;
 pub use kestrel_policies as policies;
 pub use kestrel_sim as sim;

@@ -5,6 +5,8 @@
 //!   inverse kinematics ([`LegIk`]) computed from whatever URDF is loaded.
 //! - [`Policy`] and [`Parameterised`]: what every controller implements.
 
+#![warn(missing_docs)]
+
 pub mod gait;
 pub mod hover;
 pub mod ik;

@@ -7,6 +7,8 @@
 //! - [`Env`]: the Gymnasium-like interface every task implements.
 //! - [`EnvPool`]: environments built once per worker and reused across rollouts.
 
+#![warn(missing_docs)]
+
 mod config_error;
 pub mod env;
 pub mod helicopter;
