@@ -53,7 +53,7 @@ pub struct QuadrupedObservation {
     pub joint_positions: [Real; 12],
     /// Leg joint speeds, rad/s.
     pub joint_velocities: [Real; 12],
-    /// Whether each foot touches the ground.
+    /// Whether each foot bears load (the ground pushed on it in the last physics step).
     pub foot_contacts: [bool; 4],
 }
 
@@ -72,7 +72,7 @@ pub struct EpisodeMetrics {
     pub fell: bool,
     /// The simulation produced a non-finite state.
     pub diverged: bool,
-    /// Mean horizontal speed of the feet while in contact, m/s.
+    /// Mean horizontal speed of the feet's contact points while they bear load, m/s.
     pub foot_slip_m_s: Real,
     /// Largest torso roll or pitch seen, degrees.
     pub max_tilt_deg: Real,
@@ -356,11 +356,17 @@ impl QuadrupedEnv {
         obs
     }
 
+    /// Whether a foot bears load: the ground pushed on it during the last physics step.
+    ///
+    /// Not `has_any_active_contact`: rapier makes solver contacts for speculative points
+    /// within the prediction distance (at least `dt` times the closing speed), so a swing foot
+    /// passing a few millimetres above the ground would count as touching it, and its swing
+    /// speed as slip. A speculative contact that never closes gets no impulse.
     fn foot_in_contact(&self, leg: usize) -> bool {
         self.ground.iter().any(|g| {
             self.narrow_phase
                 .contact_pair(self.handles.feet[leg], *g)
-                .is_some_and(|p| p.has_any_active_contact())
+                .is_some_and(|p| p.total_impulse_magnitude() > 0.0)
         })
     }
 
