@@ -38,6 +38,8 @@ pub struct GaitEvalBlock {
     pub foot_slip_m_s: f64,
     /// Largest torso tilt of the final gait, degrees.
     pub max_tilt_deg: f64,
+    /// Mean fraction of joint-substeps the final gait's servos were saturated.
+    pub saturation: f64,
     /// Slowest mean speed of the final gait over the robustness sweep, m/s.
     pub robust_min_speed_m_s: Option<f64>,
     /// Falls of the final gait over the whole robustness sweep.
@@ -129,6 +131,7 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
         initial_falls: before.falls,
         foot_slip_m_s: after.foot_slip_m_s,
         max_tilt_deg: after.max_tilt_deg,
+        saturation: after.saturation,
         robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
         robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
         robustness: sweep,
@@ -183,7 +186,7 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
     if !args.quiet {
         eprintln!(
             "held-out ({} episodes of {} s): speed {:.3} m/s (initial {:.3}), falls {} \
-             (initial {}), foot slip {:.3} m/s, max tilt {:.1} deg",
+             (initial {}), foot slip {:.3} m/s, max tilt {:.1} deg, saturation {:.1}%",
             eval.episodes,
             eval.episode_s,
             eval.speed_m_s,
@@ -191,7 +194,8 @@ pub fn run(args: &SearchArgs) -> anyhow::Result<()> {
             eval.falls,
             eval.initial_falls,
             eval.foot_slip_m_s,
-            eval.max_tilt_deg
+            eval.max_tilt_deg,
+            100.0 * eval.saturation
         );
         for r in &eval.robustness {
             eprintln!(

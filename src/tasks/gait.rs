@@ -33,17 +33,33 @@ impl Default for GaitRobotSection {
 }
 
 /// `[objective]`: how an episode is scored for the search.
+///
+/// Score = forward distance / `env.episode_s` - `fall_penalty_m_s` if it fell
+/// - `saturation_penalty_m_s` x (saturation - `saturation_allowance`, when positive).
+///
+/// Why a saturation term: without it the search drives the loci faster than the servos can
+/// follow (swing feet commanded at several times the servo speed limit), the motors saturate
+/// about half the time and the robot's real foot paths are no longer the ones the parameters
+/// describe: the feet scuff through the swing and the body rocks. The spec's mark of a clean
+/// trot is a few percent saturation; the allowance leaves room for that.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GaitObjectiveSection {
     /// Subtracted from the score of an episode that fell or diverged, m/s.
     pub fall_penalty_m_s: f64,
+    /// Subtracted per unit of servo saturation (fraction of joint-substeps where the PD
+    /// torque exceeded the available servo torque) above the allowance, m/s. 0: off.
+    pub saturation_penalty_m_s: f64,
+    /// Saturation fraction allowed without penalty, in [0, 1].
+    pub saturation_allowance: f64,
 }
 
 impl Default for GaitObjectiveSection {
     fn default() -> Self {
         Self {
             fall_penalty_m_s: 0.5,
+            saturation_penalty_m_s: 0.0,
+            saturation_allowance: 0.1,
         }
     }
 }
@@ -120,11 +136,25 @@ impl RunConfig for GaitRunConfig {
                 return Err((format!("initial.{name}"), "must be a finite number".into()));
             }
         }
-        let p = self.objective.fall_penalty_m_s;
-        if !(p.is_finite() && p >= 0.0) {
+        for (key, p) in [
+            ("fall_penalty_m_s", self.objective.fall_penalty_m_s),
+            (
+                "saturation_penalty_m_s",
+                self.objective.saturation_penalty_m_s,
+            ),
+        ] {
+            if !(p.is_finite() && p >= 0.0) {
+                return Err((
+                    format!("objective.{key}"),
+                    format!("must be >= 0 (got {p})"),
+                ));
+            }
+        }
+        let a = self.objective.saturation_allowance;
+        if !(0.0..=1.0).contains(&a) {
             return Err((
-                "objective.fall_penalty_m_s".into(),
-                format!("must be >= 0 (got {p})"),
+                "objective.saturation_allowance".into(),
+                format!("must be in [0, 1] (got {a})"),
             ));
         }
         self.search.validate_for(12).map_err(split_optim_error)?;
@@ -143,7 +173,7 @@ impl GaitRunConfig {
         Ok(GaitTask {
             robot,
             env: self.env.clone(),
-            fall_penalty_m_s: self.objective.fall_penalty_m_s,
+            objective: self.objective.clone(),
         })
     }
 }
@@ -172,7 +202,7 @@ pub fn gait_scale(leg_length_m: f64) -> Vec<f64> {
 pub struct GaitTask {
     robot: QuadrupedRobot,
     env: QuadrupedConfig,
-    fall_penalty_m_s: f64,
+    objective: GaitObjectiveSection,
 }
 
 /// What one gait episode did, or why it could not run.
@@ -200,7 +230,7 @@ impl GaitTask {
         Self {
             robot: self.robot.clone(),
             env,
-            fall_penalty_m_s: self.fall_penalty_m_s,
+            objective: self.objective.clone(),
         }
     }
 
@@ -279,18 +309,18 @@ impl GaitTask {
     }
 
     /// The search's score of an episode: forward distance over the full episode time
-    /// (so a fall also loses the distance it did not walk), minus the fall penalty.
+    /// (so a fall also loses the distance it did not walk), minus the fall penalty, minus
+    /// the saturation penalty ([`GaitObjectiveSection`]).
     pub fn episode_score(&self, episode: &GaitEpisode) -> f64 {
+        let o = &self.objective;
         match episode {
             GaitEpisode::Ran(m) => {
                 let speed = f64::from(m.distance_m) / f64::from(self.env.episode_s);
-                if m.fell {
-                    speed - self.fall_penalty_m_s
-                } else {
-                    speed
-                }
+                let fall = if m.fell { o.fall_penalty_m_s } else { 0.0 };
+                let excess = (f64::from(m.saturation) - o.saturation_allowance).max(0.0);
+                speed - fall - o.saturation_penalty_m_s * excess
             }
-            GaitEpisode::Invalid(_) => -self.fall_penalty_m_s,
+            GaitEpisode::Invalid(_) => -o.fall_penalty_m_s,
         }
     }
 }
@@ -330,6 +360,8 @@ pub struct GaitScore {
     pub foot_slip_m_s: f64,
     /// Largest torso tilt seen, degrees.
     pub max_tilt_deg: f64,
+    /// Mean fraction of joint-substeps where the servos could not give the PD torque.
+    pub saturation: f64,
 }
 
 /// Scores `params` on `seeds`, in parallel on `pool`, reduced in seed order.
@@ -353,6 +385,7 @@ pub fn score(
         falls: 0,
         foot_slip_m_s: 0.0,
         max_tilt_deg: 0.0,
+        saturation: 0.0,
     };
     for e in &episodes {
         out.objective += task.episode_score(e) / n;
@@ -360,6 +393,7 @@ pub fn score(
             GaitEpisode::Ran(m) => {
                 out.speed_m_s += f64::from(m.speed_m_s) / n;
                 out.foot_slip_m_s += f64::from(m.foot_slip_m_s) / n;
+                out.saturation += f64::from(m.saturation) / n;
                 out.max_tilt_deg = out.max_tilt_deg.max(f64::from(m.max_tilt_deg));
                 out.falls += u32::from(m.fell);
             }
