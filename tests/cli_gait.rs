@@ -1,0 +1,250 @@
+//! `kestrel gait` and `kestrel eval` on a gait as a user runs them: the real binary, real
+//! files. Runs are cut short with `--set` (few iterations, short episodes) so the whole file
+//! takes well under a minute of rollouts.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn kestrel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kestrel"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the kestrel binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("kestrel-gait-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// A short search: two iterations of few policies on 2 s episodes, a small evaluation and
+/// sweep. Enough to exercise every file and key.
+const SHORT: [&str; 16] = [
+    "--set",
+    "search.iterations=2",
+    "--set",
+    "search.episodes=1",
+    "--set",
+    "search.perturbations=4",
+    "--set",
+    "env.episode_s=2.0",
+    "--set",
+    "eval.episodes=2",
+    "--set",
+    "eval.robustness_episodes=1",
+    "--set",
+    "search.seed=3",
+    "--quiet",
+    "--force",
+];
+
+fn short_gait(out: &Path, threads: &str, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "gait",
+        "--config",
+        "configs/gait.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--threads",
+        threads,
+    ];
+    args.extend(SHORT);
+    args.extend(extra);
+    kestrel(&args)
+}
+
+const EVAL_KEYS: [&str; 9] = [
+    "objective",
+    "initial_objective",
+    "episodes",
+    "speed_m_s",
+    "initial_speed_m_s",
+    "falls",
+    "initial_falls",
+    "robust_min_speed_m_s",
+    "robust_falls",
+];
+
+#[test]
+fn gait_writes_the_run_directory_and_eval_reproduces_it() {
+    let dir = scratch("run");
+    let o = short_gait(&dir, "2", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in [
+        "summary.json",
+        "history.csv",
+        "params.toml",
+        "curve.svg",
+        "trajectory.csv",
+        "config.toml",
+    ] {
+        let len = std::fs::metadata(dir.join(file))
+            .map(|m| m.len())
+            .unwrap_or(0);
+        assert!(len > 0, "{file} missing or empty");
+    }
+    let s = summary(&dir);
+    assert_eq!(s["task"], "gait");
+    assert_eq!(s["method"], "kohl-stone");
+    assert_eq!(s["iterations"], 2);
+    let eval = &s["eval"];
+    for key in EVAL_KEYS
+        .iter()
+        .chain(&["foot_slip_m_s", "max_tilt_deg", "saturation"])
+    {
+        assert!(!eval[key].is_null(), "eval.{key} missing: {eval}");
+    }
+    assert_eq!(eval["episodes"], 2);
+    assert_eq!(eval["robustness"].as_array().unwrap().len(), 6, "{eval}");
+    // The default gait walks forward and does not fall, before and after two iterations.
+    assert!(eval["initial_speed_m_s"].as_f64().unwrap() > 0.05, "{eval}");
+    assert!(eval["speed_m_s"].as_f64().unwrap() > 0.05, "{eval}");
+    assert_eq!(eval["initial_falls"], 0, "{eval}");
+
+    let history = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    assert_eq!(history.lines().count(), 1 + 2);
+    // One row per 10 ms control step of the 2 s evaluation episode.
+    let trajectory = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    assert_eq!(trajectory.lines().count(), 1 + 200);
+    assert!(trajectory.starts_with("time_s,x_m,"), "{trajectory:.80}");
+
+    // eval on the saved parameters gives exactly the summary's held-out objective.
+    let params = dir.join("params.toml");
+    let o = kestrel(&[
+        "eval",
+        "--config",
+        "configs/gait.toml",
+        "--params",
+        params.to_str().unwrap(),
+        "--set",
+        "env.episode_s=2.0",
+        "--set",
+        "search.seed=3",
+        "--episodes",
+        "2",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(e["task"], "gait");
+    assert_eq!(e["objective"].as_f64(), eval["objective"].as_f64(), "{e}");
+    assert_eq!(e["speed_m_s"].as_f64(), eval["speed_m_s"].as_f64(), "{e}");
+    assert_eq!(e["falls"], eval["falls"]);
+
+    // Gait parameters are refused by a hover eval, and the reverse, with exit 2.
+    let o = kestrel(&[
+        "eval",
+        "--config",
+        "configs/hover.toml",
+        "--params",
+        params.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn one_and_two_threads_give_byte_identical_params() {
+    let (one, two) = (scratch("t1"), scratch("t2"));
+    let a = short_gait(&one, "1", &[]);
+    let b = short_gait(&two, "2", &[]);
+    assert!(
+        a.status.success() && b.status.success(),
+        "{}{}",
+        stderr(&a),
+        stderr(&b)
+    );
+    assert_eq!(
+        std::fs::read(one.join("params.toml")).unwrap(),
+        std::fs::read(two.join("params.toml")).unwrap()
+    );
+    let (sa, sb) = (summary(&one), summary(&two));
+    for key in EVAL_KEYS {
+        assert_eq!(sa["eval"][key], sb["eval"][key], "eval.{key}");
+    }
+    assert_eq!(sa["final"]["objective"], sb["final"]["objective"]);
+    std::fs::remove_dir_all(one).unwrap();
+    std::fs::remove_dir_all(two).unwrap();
+}
+
+/// The third-party ERS-7 walks with the default gait scaled to its legs, through the whole
+/// command.
+#[test]
+fn the_ers7_walks_forward_without_falling() {
+    let urdf =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus/aibo_ers7_dkotfis.urdf");
+    assert!(urdf.is_file(), "{}: missing", urdf.display());
+    let dir = scratch("ers7");
+    let set = format!("robot.urdf={}", toml_string(&urdf));
+    let o = short_gait(
+        &dir,
+        "2",
+        &[
+            "--set",
+            &set,
+            "--set",
+            "env.episode_s=4.0",
+            "--set",
+            "eval.episodes=3",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&dir);
+    assert_eq!(s["robot"], "Aibo", "{s}");
+    let eval = &s["eval"];
+    assert!(eval["initial_speed_m_s"].as_f64().unwrap() > 0.03, "{eval}");
+    assert!(eval["speed_m_s"].as_f64().unwrap() > 0.03, "{eval}");
+    assert_eq!(eval["initial_falls"], 0, "{eval}");
+    assert_eq!(eval["falls"], 0, "{eval}");
+    assert_eq!(eval["robust_falls"], 0, "{eval}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// A path as a TOML string value (`--set` parses values as TOML).
+fn toml_string(p: &Path) -> String {
+    toml::Value::String(p.to_str().unwrap().to_owned()).to_string()
+}
+
+#[test]
+fn bad_gait_input_exits_2_naming_the_key() {
+    let dir = scratch("bad");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--set", "initial.periodd=0.3"], "initial.periodd"),
+        (
+            &["--set", "objective.fall_penalty_m_s=-1"],
+            "objective.fall_penalty_m_s",
+        ),
+        (
+            &["--set", "objective.saturation_allowance=2"],
+            "objective.saturation_allowance",
+        ),
+        (&["--set", "env.dt=0"], "env.dt"),
+        (&["--set", "robot.urdf=\"no/such.urdf\""], "no/such.urdf"),
+    ];
+    for (extra, expected) in cases {
+        let o = short_gait(&dir, "1", extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{extra:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+        assert!(!dir.join("summary.json").exists());
+    }
+    // A URDF that is not a quadruped is refused as such.
+    let pr2 =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus/pr2_gripper_mimic.urdf");
+    let set = format!("robot.urdf={}", toml_string(&pr2));
+    let o = short_gait(&dir, "1", &["--set", &set]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("quadruped"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -1,0 +1,133 @@
+//! `kestrel inspect` as a user runs it: the real binary on the project's Aibo and on every
+//! file of the shared URDF corpus (`../shared/urdf-corpus`, beside the repository).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn kestrel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kestrel"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the kestrel binary runs")
+}
+
+fn corpus() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus");
+    assert!(
+        dir.is_dir(),
+        "{}: the shared URDF corpus is missing (these tests read it)",
+        dir.display()
+    );
+    dir
+}
+
+fn inspect_json(path: &Path) -> (Output, Option<serde_json::Value>) {
+    let o = kestrel(&["inspect", "--json", path.to_str().unwrap()]);
+    let json = serde_json::from_slice(&o.stdout).ok();
+    (o, json)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn finds_four_legs_of_three_joints_on_every_quadruped() {
+    let mut files = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/aibo.urdf")];
+    for name in [
+        "unitree_a1.urdf",
+        "unitree_go2.urdf",
+        "stanford_pupper_v2b_floating.urdf",
+        "aibo_ers7_dkotfis.urdf",
+    ] {
+        files.push(corpus().join(name));
+    }
+    for file in files {
+        let (o, json) = inspect_json(&file);
+        assert!(o.status.success(), "{}: {}", file.display(), stderr(&o));
+        let report = json.unwrap_or_else(|| panic!("{}: stdout is not JSON", file.display()));
+        for key in ["name", "links", "joints", "mass_kg", "legs", "warnings"] {
+            assert!(!report[key].is_null(), "{}: no `{key}`", file.display());
+        }
+        assert!(report["mass_kg"].as_f64().unwrap() > 0.0);
+        let legs = report["legs"].as_array().unwrap();
+        assert_eq!(legs.len(), 4, "{}: {report}", file.display());
+        let mut names: Vec<&str> = legs.iter().map(|l| l["name"].as_str().unwrap()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), 4, "{}: leg names {names:?}", file.display());
+        for leg in legs {
+            assert_eq!(leg["joints"].as_array().unwrap().len(), 3, "{leg}");
+            assert!(!leg["foot"].as_str().unwrap().is_empty(), "{leg}");
+        }
+    }
+}
+
+#[test]
+fn the_project_aibo_has_its_documented_shape() {
+    let (o, json) = inspect_json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/aibo.urdf"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json.unwrap();
+    // aibo-gait.md: about 1.5 kg.
+    let mass = report["mass_kg"].as_f64().unwrap();
+    assert!((1.3..1.7).contains(&mass), "mass {mass}");
+    // The plain-text report says the same.
+    let o = kestrel(&["inspect", "assets/aibo.urdf"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("legs    4"), "{text}");
+}
+
+#[test]
+fn xacro_leftovers_are_refused_with_exit_2() {
+    for name in [
+        "husky_xacro_leftover.urdf",
+        "spot_feet_macro_xacro_only.urdf",
+    ] {
+        let file = corpus().join(name);
+        let (o, _) = inspect_json(&file);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+        let msg = stderr(&o);
+        assert!(msg.contains(name), "{name}: message names no file: {msg}");
+        assert!(!msg.contains("panicked"), "{msg}");
+    }
+}
+
+#[test]
+fn every_corpus_file_is_reported_or_refused_never_a_panic() {
+    let mut seen = 0;
+    for entry in std::fs::read_dir(corpus()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "urdf") {
+            continue;
+        }
+        seen += 1;
+        for args in [&["--json"][..], &[][..], &["--json", "--repair"][..]] {
+            let mut all = vec!["inspect"];
+            all.extend_from_slice(args);
+            all.push(path.to_str().unwrap());
+            let o = kestrel(&all);
+            let code = o.status.code();
+            assert!(
+                code == Some(0) || code == Some(2),
+                "{} {args:?}: exit {code:?}: {}",
+                path.display(),
+                stderr(&o)
+            );
+            assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+            if code == Some(0) && args.contains(&"--json") {
+                serde_json::from_slice::<serde_json::Value>(&o.stdout)
+                    .unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()));
+            }
+        }
+    }
+    assert!(seen >= 8, "only {seen} corpus files");
+}
+
+#[test]
+fn a_missing_file_exits_2() {
+    let o = kestrel(&["inspect", "no/such/robot.urdf"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no/such/robot.urdf"), "{}", stderr(&o));
+}
