@@ -514,3 +514,51 @@ pub fn named_params(params: &[f64]) -> Vec<(&'static str, f64)> {
         .zip(params.iter().copied())
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn task(objective: GaitObjectiveSection) -> GaitTask {
+        let env = QuadrupedConfig::default();
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
+        GaitTask {
+            robot: QuadrupedRobot::load(urdf, &env).unwrap(),
+            env,
+            objective,
+        }
+    }
+
+    fn ran(distance_m: f32, fell: bool, saturation: f32) -> GaitEpisode {
+        GaitEpisode::Ran(EpisodeMetrics {
+            distance_m,
+            fell,
+            saturation,
+            ..Default::default()
+        })
+    }
+
+    #[test]
+    fn score_is_distance_over_the_full_episode_minus_penalties() {
+        let t = task(GaitObjectiveSection {
+            fall_penalty_m_s: 0.5,
+            saturation_penalty_m_s: 1.0,
+            saturation_allowance: 0.1,
+        });
+        let s = f64::from(t.env_config().episode_s);
+        // 8 s episodes: 2 m is 0.25 m/s, whether or not the episode ran to the end.
+        assert!((t.episode_score(&ran(2.0, false, 0.05)) - 2.0 / s).abs() < 1e-9);
+        assert!((t.episode_score(&ran(2.0, true, 0.05)) - (2.0 / s - 0.5)).abs() < 1e-9);
+        // Saturation counts only above the allowance.
+        let excess = f64::from(0.3f32) - 0.1;
+        assert!((t.episode_score(&ran(2.0, false, 0.3)) - (2.0 / s - excess)).abs() < 1e-9);
+        assert_eq!(t.episode_score(&GaitEpisode::Invalid("x".into())), -0.5);
+    }
+
+    #[test]
+    fn the_default_objective_has_no_saturation_term() {
+        let t = task(GaitObjectiveSection::default());
+        let s = f64::from(t.env_config().episode_s);
+        assert!((t.episode_score(&ran(2.0, false, 0.9)) - 2.0 / s).abs() < 1e-9);
+    }
+}
