@@ -161,6 +161,12 @@ impl SearchTask for Gait {
             eval: serde_json::to_value(&eval)?,
             files: vec![(run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?)],
             message,
+            summary: [(
+                "robot".to_owned(),
+                serde_json::json!(task.robot().model.name),
+            )]
+            .into_iter()
+            .collect(),
         })
     }
 }

@@ -125,6 +125,7 @@ impl SearchTask for Hover {
                 ),
             ],
             message,
+            summary: serde_json::Map::new(),
         })
     }
 }

@@ -71,6 +71,8 @@ pub struct TaskReport {
     pub files: Vec<(&'static str, Vec<u8>)>,
     /// One line for the terminal.
     pub message: String,
+    /// Task-specific top-level keys of summary.json (gait: `robot`).
+    pub summary: serde_json::Map<String, serde_json::Value>,
 }
 
 /// A run ready to search: fresh or resumed.
@@ -262,7 +264,7 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
             .map(|(k, v)| (k.to_owned(), json!(v)))
             .collect::<serde_json::Map<_, _>>()
     };
-    let summary = json!({
+    let mut summary = json!({
         "task": T::NAME,
         "method": search_config.method.name(),
         "seeding": search_config.seeding.name(),
@@ -283,6 +285,9 @@ pub fn run<T: SearchTask>(args: &SearchArgs) -> anyhow::Result<()> {
         "final": { "objective": final_objective, "params": params_map(&theta) },
         "eval": report.eval,
     });
+    if let Some(object) = summary.as_object_mut() {
+        object.extend(report.summary.clone());
+    }
     // Last: summary.json marks the run complete.
     write(
         run_dir::SUMMARY,
@@ -582,6 +587,7 @@ mod tests {
                 held_out: [before, after],
                 files: vec![("toy.txt", b"toy".to_vec())],
                 message: String::new(),
+                summary: serde_json::Map::new(),
             })
         }
     }
