@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{RunConfig, Task, resolve};
 use crate::error::InputError;
+use crate::tasks::check_initial;
 use crate::tasks::hover::split_optim_error;
 
 /// `[robot]`: which quadruped.
@@ -125,17 +126,7 @@ impl RunConfig for GaitRunConfig {
         self.env
             .validate()
             .map_err(|e| (format!("env.{}", e.key), e.message))?;
-        for (name, v) in &self.initial {
-            if !PARAM_NAMES.contains(&name.as_str()) {
-                return Err((
-                    format!("initial.{name}"),
-                    format!("is not a gait parameter (expected one of {PARAM_NAMES:?})"),
-                ));
-            }
-            if !v.is_finite() {
-                return Err((format!("initial.{name}"), "must be a finite number".into()));
-            }
-        }
+        check_initial(&self.initial, &PARAM_NAMES, "gait")?;
         for (key, p) in [
             ("fall_penalty_m_s", self.objective.fall_penalty_m_s),
             (

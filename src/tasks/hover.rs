@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{RunConfig, Task, resolve};
 use crate::error::InputError;
-use crate::tasks::EvalSection;
+use crate::tasks::{EvalSection, check_initial};
 
 /// `[robot]`: which airframe.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -90,17 +90,7 @@ impl RunConfig for HoverRunConfig {
                 return Err((format!("policy.{key}"), format!("must be > 0 (got {v})")));
             }
         }
-        for (name, v) in &self.initial {
-            if !HOVER_PARAM_NAMES.contains(&name.as_str()) {
-                return Err((
-                    format!("initial.{name}"),
-                    format!("is not a hover parameter (expected one of {HOVER_PARAM_NAMES:?})"),
-                ));
-            }
-            if !v.is_finite() {
-                return Err((format!("initial.{name}"), "must be a finite number".into()));
-            }
-        }
+        check_initial(&self.initial, &HOVER_PARAM_NAMES, "hover")?;
         self.search.validate_for(12).map_err(split_optim_error)?;
         self.eval.validate()
     }

@@ -4,6 +4,8 @@ pub mod gait;
 pub mod hover;
 pub mod hover_explore;
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 /// `[eval]`: the held-out evaluation of the initial and final parameters.
@@ -28,4 +30,25 @@ impl EvalSection {
         }
         Ok(())
     }
+}
+
+/// Checks an `[initial]` section: every key is one of the task's parameter `names` and every
+/// value is finite. The error is (key, what was expected).
+pub(crate) fn check_initial(
+    initial: &BTreeMap<String, f64>,
+    names: &[&str],
+    task: &str,
+) -> Result<(), (String, String)> {
+    for (name, v) in initial {
+        if !names.contains(&name.as_str()) {
+            return Err((
+                format!("initial.{name}"),
+                format!("is not a {task} parameter (expected one of {names:?})"),
+            ));
+        }
+        if !v.is_finite() {
+            return Err((format!("initial.{name}"), "must be a finite number".into()));
+        }
+    }
+    Ok(())
 }
