@@ -120,6 +120,43 @@ fn config_from_env() -> QuadrupedConfig {
 
 #[test]
 #[ignore]
+fn wider_points() {
+    let c = config_from_env();
+    let d = GaitLocus::default();
+    for (p, len, duty, h, y, body, fx, rx) in [
+        (
+            0.25f32, 0.1f32, 0.6f32, 0.015f32, 0.02f32, 0.105f32, 0.0f32, 0.0f32,
+        ),
+        (0.25, 0.1, 0.6, 0.015, 0.01, 0.1, 0.0, 0.0),
+        (0.25, 0.1, 0.6, 0.015, 0.01, 0.105, 0.01, -0.01),
+        (0.25, 0.11, 0.55, 0.015, 0.015, 0.105, 0.0, 0.0),
+        (0.28, 0.11, 0.6, 0.012, 0.015, 0.105, 0.005, 0.0),
+        (0.22, 0.09, 0.6, 0.015, 0.015, 0.105, 0.0, 0.0),
+    ] {
+        let l = GaitLocus {
+            period: p,
+            locus_length: len,
+            duty_factor: duty,
+            front_locus_height: h,
+            rear_locus_height: h,
+            front_locus_y: y,
+            rear_locus_y: y,
+            front_body_height: body,
+            rear_body_height: body,
+            front_locus_x: fx,
+            rear_locus_x: rx,
+            ..d
+        };
+        sweep(
+            &format!("T {p} len {len} duty {duty} h {h} y {y} body {body} fx {fx} rx {rx}"),
+            l,
+            &c,
+        );
+    }
+}
+
+#[test]
+#[ignore]
 fn hand_points() {
     let c = config_from_env();
     let d = GaitLocus::default();
