@@ -254,7 +254,8 @@ impl QuadrupedEnv {
         self.initial_joints = q;
     }
 
-    /// Metrics of the current (or last) episode.
+    /// Metrics of the episode, filled in when it ends (terminated or truncated); all zero
+    /// while it runs.
     pub fn metrics(&self) -> EpisodeMetrics {
         self.metrics
     }

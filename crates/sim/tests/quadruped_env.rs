@@ -156,3 +156,18 @@ fn config_deserialises_with_defaults_and_denies_unknown_keys() {
         serde_json::from_str(r#"{"terrain": {"kind": "rough", "amplitude_m": 0.02}}"#).unwrap();
     assert!(matches!(t.terrain, TerrainConfig::Rough { .. }));
 }
+
+#[test]
+fn env_can_move_to_a_worker_thread() {
+    fn assert_send<T: Send>() {}
+    assert_send::<QuadrupedEnv>();
+    let mut e = env(QuadrupedConfig {
+        episode_s: 0.5,
+        ..Default::default()
+    });
+    let here = run_episode(&mut e, 5, |_| [0.0; 12]);
+    let there = std::thread::spawn(move || run_episode(&mut e, 5, |_| [0.0; 12]))
+        .join()
+        .unwrap();
+    assert_eq!(here, there);
+}
