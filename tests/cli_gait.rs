@@ -2,31 +2,12 @@
 //! files. Runs are cut short with `--set` (few iterations, short episodes) so the whole file
 //! takes well under a minute of rollouts.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn kestrel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the kestrel binary runs")
-}
+use common::{kestrel, scratch, stderr, summary};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kestrel-gait-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
-}
+use std::path::Path;
+use std::process::Output;
 
 /// A short search: two iterations of few policies on 2 s episodes, a small evaluation and
 /// sweep. Enough to exercise every file and key.

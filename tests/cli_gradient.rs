@@ -1,25 +1,10 @@
 //! `kestrel gradient` as a user runs it: the real binary on a study shrunk with `--set`.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn kestrel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the kestrel binary runs")
-}
+use common::{kestrel, scratch, stderr};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kestrel-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Output;
 
 /// A study of seconds: 5 s episodes, two budgets, two repetitions, one eps.
 const SMALL: [&str; 22] = [
