@@ -16,7 +16,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::*;
 
-pub use build::Servo;
+pub use build::{BodyShapes, Servo};
 pub use config::{ConfigError, FallConfig, QuadrupedConfig, ServoConfig};
 
 use crate::env::{Env, Step};
@@ -246,6 +246,17 @@ impl QuadrupedEnv {
     /// Loader and builder warnings.
     pub fn warnings(&self) -> &[String] {
         &self.warnings
+    }
+
+    /// The simulated bodies as a viewer draws them: the base, then three per leg
+    /// (leg-major, [`LegPosition::ALL`] order, body outwards). Poses from [`Self::body_poses`].
+    pub fn body_shapes(&self) -> Vec<BodyShapes> {
+        build::body_shapes(&self.robot.model, &self.robot.legs)
+    }
+
+    /// World poses of the simulated bodies, in [`Self::body_shapes`] order.
+    pub fn body_poses(&self) -> [Pose; 13] {
+        self.handles.bodies.map(|h| *self.sets.bodies[h].position())
     }
 
     /// The joint angles the robot starts each episode in (e.g. the gait's first posture);

@@ -171,3 +171,34 @@ fn env_can_move_to_a_worker_thread() {
         .unwrap();
     assert_eq!(here, there);
 }
+
+#[test]
+fn body_shapes_and_poses_follow_the_simulated_bodies() {
+    let mut e = env(QuadrupedConfig::default());
+    let shapes = e.body_shapes();
+    assert_eq!(shapes.len(), 13);
+    assert!(
+        shapes.iter().all(|b| !b.shapes.is_empty()),
+        "a body with nothing to draw"
+    );
+    let obs = e.reset(3);
+    let poses = e.body_poses();
+    assert!(poses.iter().all(|p| p.is_finite()));
+    // The base pose places the hip centre where the observation says the torso is.
+    let hips = e
+        .robot()
+        .legs
+        .legs
+        .iter()
+        .map(|l| l.chain.hip())
+        .fold(rapier3d::math::Vector::ZERO, |a, b| a + b)
+        * 0.25;
+    let centre = poses[0].transform_point(hips);
+    let torso = rapier3d::math::Vector::from_array(obs.torso_position);
+    assert!(centre.distance(torso) < 1e-5, "{centre:?} vs {torso:?}");
+    // Each lower leg carries its foot: the foot point is near the ground at reset.
+    for (l, leg) in e.robot().legs.legs.iter().enumerate() {
+        let foot = poses[3 + 3 * l].transform_point(leg.chain.foot);
+        assert!(foot.z - leg.foot_radius < 0.01, "leg {l}: foot at {foot:?}");
+    }
+}

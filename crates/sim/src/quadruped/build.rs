@@ -51,6 +51,63 @@ pub(crate) struct Handles {
     pub feet: [ColliderHandle; 4],
     /// The foot point in the shin body frame.
     pub foot_local: [Vector; 4],
+    /// Every simulated body: the base, then three per leg (leg-major, body outwards).
+    pub bodies: [RigidBodyHandle; 13],
+}
+
+/// One simulated body as a viewer draws it: the URDF collision shapes of the links it lumps.
+#[derive(Clone)]
+pub struct BodyShapes {
+    /// The URDF link that starts the body (the base link, or the child of a leg joint).
+    pub name: String,
+    /// Shapes in the body frame; contact is simulated only for the base's and the feet's.
+    pub shapes: Vec<(rapier3d::geometry::SharedShape, Pose)>,
+}
+
+/// The display shapes of the 13 simulated bodies, in [`Handles::bodies`] order.
+pub(crate) fn body_shapes(model: &RobotModel, legs: &Legs) -> Vec<BodyShapes> {
+    let (group, pose) = sim_groups(model, legs);
+    let mut out: Vec<BodyShapes> = (0..13)
+        .map(|g| BodyShapes {
+            name: if g == 0 {
+                model.links[model.root].name.clone()
+            } else {
+                let (l, k) = ((g - 1) / 3, (g - 1) % 3);
+                model.links[model.joints[legs.legs[l].joints[k]].child]
+                    .name
+                    .clone()
+            },
+            shapes: Vec::new(),
+        })
+        .collect();
+    for (l, link) in model.links.iter().enumerate() {
+        for s in &link.shapes {
+            let (shape, extra) = crate::urdf::shared_shape(&s.geometry);
+            out[group[l]].shapes.push((shape, pose[l] * s.pose * extra));
+        }
+    }
+    // A leg body with no shape of its own (a servo housing left out of the URDF's collision
+    // model) is drawn as a thin bone to the next joint, or to the foot.
+    for (l, leg) in legs.legs.iter().enumerate() {
+        for k in 0..3 {
+            let body = &mut out[1 + 3 * l + k];
+            if !body.shapes.is_empty() {
+                continue;
+            }
+            let end = if k < 2 {
+                let next = &model.joints[leg.joints[k + 1]];
+                (pose[next.parent] * next.origin).translation
+            } else {
+                leg.chain.foot
+            };
+            let radius = 0.5 * leg.foot_radius.max(0.002);
+            body.shapes.push((
+                rapier3d::geometry::SharedShape::capsule(Vector::ZERO, end, radius),
+                Pose::IDENTITY,
+            ));
+        }
+    }
+    out
 }
 
 /// Per-link group membership: the sim body (0 = base, 1 + 3 * leg + k) and pose in its frame.
@@ -298,6 +355,7 @@ pub(crate) fn build_sets(
     }
 
     let mut joints = Vec::with_capacity(12);
+    let mut leg_bodies = Vec::with_capacity(12);
     let mut shins = [base; 4];
     let mut feet = Vec::with_capacity(4);
     let mut foot_local = [Vector::ZERO; 4];
@@ -342,6 +400,7 @@ pub(crate) fn build_sets(
                 .insert(parent, body, joint, true)
                 .expect("a tree of fresh bodies always forms a multibody");
             joints.push(handle);
+            leg_bodies.push(body);
             parent = body;
             parent_pose = world;
         }
@@ -376,6 +435,8 @@ pub(crate) fn build_sets(
     }
     let joints: [MultibodyJointHandle; 12] = joints.try_into().expect("12 leg joints");
     let feet: [ColliderHandle; 4] = feet.try_into().expect("4 feet");
+    let mut all_bodies = [base; 13];
+    all_bodies[1..].copy_from_slice(&leg_bodies);
     (
         RobotSets {
             bodies,
@@ -389,6 +450,7 @@ pub(crate) fn build_sets(
             shins,
             feet,
             foot_local,
+            bodies: all_bodies,
         },
     )
 }
