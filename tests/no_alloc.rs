@@ -3,6 +3,11 @@
 //!
 //! A counting global allocator counts the calls made on the current thread only, so tests
 //! running in parallel in this binary do not see each other's allocations.
+//!
+//! The quadruped steps rapier's multibody pipeline, which allocates inside its own solver
+//! (nalgebra's dynamic mass matrix and LU, 16 times a physics step in rapier 0.36). There the
+//! test attributes each allocation to the innermost named frame of its backtrace and requires
+//! that none is kestrel's, and that rapier's are a fixed number per step, not growing.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -20,8 +25,67 @@ thread_local! {
     static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
 }
 
+thread_local! {
+    /// Attribute allocations to their callers (slow: a backtrace each).
+    static ATTRIBUTE: Cell<bool> = const { Cell::new(false) };
+    /// Inside the attribution itself, whose own allocations are not counted.
+    static ATTRIBUTING: Cell<bool> = const { Cell::new(false) };
+    /// Attributed allocations: (kestrel's, the physics engine's).
+    static ATTRIBUTED: Cell<(u64, u64)> = const { Cell::new((0, 0)) };
+    /// The first kestrel-made allocation's backtrace, for the failure message.
+    static CULPRIT: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
+}
+
+/// Crates whose frames say nothing about who asked for the memory.
+const PLUMBING: [&str; 7] = [
+    "std",
+    "core",
+    "alloc",
+    "hashbrown",
+    "no_alloc",
+    "__rustc",
+    "__rust_alloc",
+];
+/// The physics engine and its linear algebra.
+const ENGINE: [&str; 4] = ["rapier3d", "parry3d", "nalgebra", "simba"];
+
+/// The crate of a symbol such as `<rapier3d::x::Y as core::Clone>::clone` or `kestrel_sim::f`.
+fn crate_of(symbol: &str) -> &str {
+    let s = symbol.trim_start_matches('<');
+    s.split("::").next().unwrap_or(s)
+}
+
+fn attribute() {
+    let trace = std::backtrace::Backtrace::force_capture().to_string();
+    // Frames look like `  12: rapier3d::dynamics::Multibody::update_acceleration`.
+    let asker = trace
+        .lines()
+        .filter_map(|l| l.trim().split_once(": ").map(|(_, symbol)| symbol))
+        .find(|symbol| !PLUMBING.contains(&crate_of(symbol)))
+        .unwrap_or("");
+    let (ours, engine) = ATTRIBUTED.with(Cell::get);
+    if ENGINE.contains(&crate_of(asker)) {
+        ATTRIBUTED.with(|a| a.set((ours, engine + 1)));
+    } else {
+        ATTRIBUTED.with(|a| a.set((ours + 1, engine)));
+        CULPRIT.with(|c| {
+            if c.borrow().is_empty() {
+                *c.borrow_mut() = trace;
+            }
+        });
+    }
+}
+
 fn count() {
+    if ATTRIBUTING.try_with(Cell::get).unwrap_or(true) {
+        return;
+    }
     let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+    if ATTRIBUTE.try_with(Cell::get).unwrap_or(false) {
+        ATTRIBUTING.with(|a| a.set(true));
+        attribute();
+        ATTRIBUTING.with(|a| a.set(false));
+    }
 }
 
 // SAFETY: every call forwards to the system allocator unchanged; counting has no effect on
@@ -117,4 +181,73 @@ fn a_warm_pooled_hover_rollout_allocates_nothing() {
     });
     assert_eq!(n, 0, "{n} allocations in 3 rollouts");
     assert!(returns.iter().all(|r| r.is_finite()));
+}
+
+/// Allocations `f` makes on this thread, as (kestrel's, the physics engine's).
+fn attributed_allocations_in(f: impl FnOnce()) -> (u64, u64) {
+    ATTRIBUTED.with(|a| a.set((0, 0)));
+    ATTRIBUTE.with(|a| a.set(true));
+    f();
+    ATTRIBUTE.with(|a| a.set(false));
+    ATTRIBUTED.with(Cell::get)
+}
+
+#[test]
+fn the_attribution_blames_the_right_crate() {
+    let (ours, engine) = attributed_allocations_in(|| {
+        drop(std::hint::black_box(vec![1u8; 64]));
+    });
+    assert_eq!((ours, engine), (1, 0), "a Vec made here is ours");
+    CULPRIT.with(|c| c.take());
+    let (ours, engine) = attributed_allocations_in(|| {
+        drop(std::hint::black_box(
+            rapier3d::prelude::PhysicsPipeline::new(),
+        ));
+    });
+    let culprit = CULPRIT.with(|c| c.take());
+    assert_eq!(
+        ours, 0,
+        "a pipeline rapier makes is the engine's:\n{culprit}"
+    );
+    assert!(engine >= 1);
+}
+
+#[test]
+fn stepping_a_warm_quadruped_allocates_nothing_in_kestrel() {
+    use kestrel::policies::{GaitController, GaitLocus};
+    use kestrel::sim::quadruped::{QuadrupedConfig, QuadrupedEnv};
+    let aibo = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
+    let mut env = QuadrupedEnv::from_urdf(aibo, QuadrupedConfig::default()).unwrap();
+    let legs = env.robot().legs.clone();
+    let mut gait = GaitController::new(&legs, GaitLocus::default_for(&legs)).unwrap();
+    env.set_initial_joints(gait.targets(0.0));
+    gait.reset();
+    let mut obs = env.reset(0);
+    // Warm: the first steps size rapier's buffers and make the feet's contact pairs.
+    for _ in 0..50 {
+        obs = env.step(&gait.act(&obs)).observation;
+    }
+    let mut per_step = Vec::with_capacity(20);
+    let (ours, engine) = attributed_allocations_in(|| {
+        for _ in 0..20 {
+            let before = ALLOCATIONS.with(Cell::get);
+            obs = env.step(&gait.act(&obs)).observation;
+            per_step.push(ALLOCATIONS.with(Cell::get) - before);
+        }
+    });
+    let culprit = CULPRIT.with(|c| c.take());
+    assert_eq!(
+        ours, 0,
+        "kestrel allocated {ours} times in 20 steps; first:\n{culprit}"
+    );
+    assert!(!env.is_done() && obs.time > 0.5);
+    // rapier's own: about the same number every step (a foot touching down may add a
+    // contact manifold), nothing that grows with the episode.
+    println!("rapier's allocations per control step: {per_step:?}");
+    assert!(engine > 0, "the engine's allocations were seen");
+    let (low, high) = (per_step.iter().min(), per_step.iter().max());
+    assert!(
+        high.zip(low).is_some_and(|(h, l)| h - l <= 4),
+        "allocations per step vary: {per_step:?}"
+    );
 }

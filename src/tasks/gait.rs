@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 
 use kestrel_optim::{Objective, Rollout, RolloutStatus, SearchConfig};
 use kestrel_policies::gait::{GaitController, GaitLocus, PARAM_NAMES, leg_length};
-use kestrel_sim::Env;
 use kestrel_sim::quadruped::{
     EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation, QuadrupedRobot,
 };
+use kestrel_sim::{Env, EnvPool};
 use serde::{Deserialize, Serialize};
 
 use crate::config::{RunConfig, Task, resolve};
@@ -161,11 +161,11 @@ impl GaitRunConfig {
     pub fn task_instance(&self) -> Result<GaitTask, InputError> {
         let robot = QuadrupedRobot::load(&self.robot.urdf, &self.env)
             .map_err(|e| InputError::new(format!("{e} (key `robot.urdf`)")))?;
-        Ok(GaitTask {
+        Ok(GaitTask::new(
             robot,
-            env: self.env.clone(),
-            objective: self.objective.clone(),
-        })
+            self.env.clone(),
+            self.objective.clone(),
+        ))
     }
 }
 
@@ -190,10 +190,15 @@ pub fn gait_scale(leg_length_m: f64) -> Vec<f64> {
 }
 
 /// The gait task: a [`GaitLocus`] trotting the robot, scored by forward speed.
+///
+/// Its episodes reuse worlds from a pool (one per concurrent worker, built once, reset by
+/// cloning the robot's template): sound because a reset restores everything an episode
+/// depends on, the initial posture included (tests/gait_determinism.rs).
 pub struct GaitTask {
     robot: QuadrupedRobot,
     env: QuadrupedConfig,
     objective: GaitObjectiveSection,
+    pool: EnvPool<QuadrupedEnv>,
 }
 
 /// What one gait episode did, or why it could not run.
@@ -216,13 +221,30 @@ impl GaitTask {
         &self.env
     }
 
+    /// The task for `robot` under `env`, scored by `objective`.
+    pub fn new(
+        robot: QuadrupedRobot,
+        env: QuadrupedConfig,
+        objective: GaitObjectiveSection,
+    ) -> Self {
+        let pool = {
+            let (robot, env) = (robot.clone(), env.clone());
+            EnvPool::new(move || {
+                QuadrupedEnv::new(robot.clone(), env.clone())
+                    .expect("the config was validated when the robot loaded")
+            })
+        };
+        Self {
+            robot,
+            env,
+            objective,
+            pool,
+        }
+    }
+
     /// The same task under other simulation settings (for robustness sweeps).
     pub fn with_env(&self, env: QuadrupedConfig) -> Self {
-        Self {
-            robot: self.robot.clone(),
-            env,
-            objective: self.objective.clone(),
-        }
+        Self::new(self.robot.clone(), env, self.objective.clone())
     }
 
     /// The robot's default initial gait.
@@ -286,17 +308,18 @@ impl GaitTask {
             Ok(c) => c,
             Err(message) => return GaitEpisode::Invalid(message),
         };
-        let mut env = self.env();
-        let mut obs = env.reset(seed);
-        loop {
-            let action = controller.act(&obs);
-            let step = env.step(&action);
-            record(&step.observation, &action);
-            obs = step.observation;
-            if step.terminated || step.truncated {
-                return GaitEpisode::Ran(env.metrics());
+        self.pool.with(|env| {
+            let mut obs = env.reset(seed);
+            loop {
+                let action = controller.act(&obs);
+                let step = env.step(&action);
+                record(&step.observation, &action);
+                obs = step.observation;
+                if step.terminated || step.truncated {
+                    return GaitEpisode::Ran(env.metrics());
+                }
             }
-        }
+        })
     }
 
     /// The search's score of an episode: forward distance over the full episode time
@@ -513,11 +536,7 @@ mod tests {
     fn task(objective: GaitObjectiveSection) -> GaitTask {
         let env = QuadrupedConfig::default();
         let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
-        GaitTask {
-            robot: QuadrupedRobot::load(urdf, &env).unwrap(),
-            env,
-            objective,
-        }
+        GaitTask::new(QuadrupedRobot::load(urdf, &env).unwrap(), env, objective)
     }
 
     fn ran(distance_m: f32, fell: bool, saturation: f32) -> GaitEpisode {
@@ -551,5 +570,58 @@ mod tests {
         let t = task(GaitObjectiveSection::default());
         let s = f64::from(t.env_config().episode_s);
         assert!((t.episode_score(&ran(2.0, false, 0.9)) - 2.0 / s).abs() < 1e-9);
+    }
+
+    /// An episode on a world built for it alone.
+    fn fresh_episode(t: &GaitTask, params: &[f64], seed: u64) -> GaitEpisode {
+        let mut controller = t.controller(params).unwrap();
+        let mut env = t.env();
+        let mut obs = env.reset(seed);
+        loop {
+            let step = env.step(&controller.act(&obs));
+            obs = step.observation;
+            if step.terminated || step.truncated {
+                return GaitEpisode::Ran(env.metrics());
+            }
+        }
+    }
+
+    #[test]
+    fn pooled_episodes_match_fresh_worlds_on_any_thread_count() {
+        let env = QuadrupedConfig {
+            episode_s: 1.5,
+            ..Default::default()
+        };
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
+        let t = GaitTask::new(
+            QuadrupedRobot::load(urdf, &env).unwrap(),
+            env,
+            GaitObjectiveSection::default(),
+        );
+        // The default gait, and one crouched so low and so fast that it falls: a pooled world
+        // must come back clean from either.
+        let walk = t.default_params();
+        let mut stumble = walk.clone();
+        stumble[8] *= 0.3;
+        stumble[9] *= 0.3;
+        stumble[10] *= 0.4;
+        let jobs: Vec<(Vec<f64>, u64)> = (0..6)
+            .map(|i| (if i % 2 == 0 { &walk } else { &stumble }.clone(), i))
+            .collect();
+        let fresh: Vec<GaitEpisode> = jobs.iter().map(|(p, s)| fresh_episode(&t, p, *s)).collect();
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let pooled: Vec<GaitEpisode> = pool.install(|| {
+                use rayon::prelude::*;
+                jobs.par_iter()
+                    .map(|(p, s)| t.episode(p, *s, |_, _| {}))
+                    .collect()
+            });
+            assert_eq!(pooled, fresh, "{threads} threads");
+        }
+        assert!(t.pool.idle() >= 1, "episodes ran on pooled worlds");
     }
 }

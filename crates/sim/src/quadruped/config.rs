@@ -96,7 +96,7 @@ impl Default for QuadrupedConfig {
     fn default() -> Self {
         Self {
             dt: 0.005,
-            solver_iterations: 2,
+            solver_iterations: 1,
             control_substeps: 2,
             kp: 12.0,
             kd: 0.1,
