@@ -609,6 +609,14 @@ mod tests {
             .map(|i| (if i % 2 == 0 { &walk } else { &stumble }.clone(), i))
             .collect();
         let fresh: Vec<GaitEpisode> = jobs.iter().map(|(p, s)| fresh_episode(&t, p, *s)).collect();
+        // The stumbling gait falls, and its episode stops at once instead of running on.
+        let full = t.env_config().episode_steps();
+        assert!(
+            fresh.iter().any(
+                |e| matches!(e, GaitEpisode::Ran(m) if m.fell && m.steps > 0 && m.steps < full / 2)
+            ),
+            "no episode fell early: {fresh:?}"
+        );
         for threads in [1, 3] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

@@ -38,31 +38,33 @@ impl ExploringObjective for HoverTask {
     ) {
         out.clear(HOVER_PARAM_CONTROL.len());
         let controller = self.controller(params);
-        let mut env = self.env();
-        let mut xi_rng = ScenarioRng::new(exploration_seed);
-        let mut obs = env.reset(scenario_seed);
-        let mut score = [0.0; 12];
-        loop {
-            let features = controller.features(&obs);
-            let mean = controller.unclipped(&obs);
-            let xi: [f64; 4] = std::array::from_fn(|_| xi_rng.normal());
-            // The pre-clip Gaussian action; the environment clips it (see the module docs).
-            let action: [f64; 4] = std::array::from_fn(|c| mean[c] + sigma * xi[c]);
-            for (j, s) in score.iter_mut().enumerate() {
-                *s = xi[HOVER_PARAM_CONTROL[j]] / sigma * features[j];
+        // On a pooled world, like `rollout`: a reset restores everything an episode uses.
+        self.with_env(|env| {
+            let mut xi_rng = ScenarioRng::new(exploration_seed);
+            let mut obs = env.reset(scenario_seed);
+            let mut score = [0.0; 12];
+            loop {
+                let features = controller.features(&obs);
+                let mean = controller.unclipped(&obs);
+                let xi: [f64; 4] = std::array::from_fn(|_| xi_rng.normal());
+                // The pre-clip Gaussian action; the environment clips it (see the module docs).
+                let action: [f64; 4] = std::array::from_fn(|c| mean[c] + sigma * xi[c]);
+                for (j, s) in score.iter_mut().enumerate() {
+                    *s = xi[HOVER_PARAM_CONTROL[j]] / sigma * features[j];
+                }
+                let step = env.step(&action);
+                out.push_step(step.reward, &score);
+                obs = step.observation;
+                if step.terminated || step.truncated {
+                    break;
+                }
             }
-            let step = env.step(&action);
-            out.push_step(step.reward, &score);
-            obs = step.observation;
-            if step.terminated || step.truncated {
-                break;
-            }
-        }
-        out.status = match env.status() {
-            FlightStatus::Flying => RolloutStatus::Completed,
-            FlightStatus::Diverged => RolloutStatus::Diverged,
-            FlightStatus::Crashed => RolloutStatus::Terminated,
-        };
+            out.status = match env.status() {
+                FlightStatus::Flying => RolloutStatus::Completed,
+                FlightStatus::Diverged => RolloutStatus::Diverged,
+                FlightStatus::Crashed => RolloutStatus::Terminated,
+            };
+        });
     }
 }
 

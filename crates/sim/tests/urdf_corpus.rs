@@ -51,6 +51,44 @@ fn corpus_quadrupeds_have_four_legs_of_three_joints() {
     }
 }
 
+/// Whether a joint name marks the `front`/`rear` and `left`/`right` corner of `position`, in
+/// the corpus's conventions (`leftFrontLegMotor`, `FL_hip_joint`, `legLF1`, `fl_rotator`).
+fn name_matches_corner(joint: &str, position: &str) -> bool {
+    let n = joint.to_lowercase();
+    let (front, left) = (position.starts_with("front"), position.ends_with("left"));
+    let words = (
+        if front { "front" } else { "rear" },
+        if left { "left" } else { "right" },
+    );
+    let code = match (front, left) {
+        (true, true) => ["fl", "lf"],
+        (true, false) => ["fr", "rf"],
+        (false, true) => ["rl", "lb"],
+        (false, false) => ["rr", "rb"],
+    };
+    (n.contains(words.0) && n.contains(words.1)) || code.iter().any(|c| n.contains(c))
+}
+
+#[test]
+fn legs_sit_at_the_corners_their_names_say() {
+    for f in [
+        "unitree_a1.urdf",
+        "unitree_go2.urdf",
+        "stanford_pupper_v2b_floating.urdf",
+        "aibo_ers7_dkotfis.urdf",
+    ] {
+        let report = urdf::inspect(corpus(f), &LoadOptions::default()).unwrap();
+        for leg in &report.legs {
+            assert!(
+                name_matches_corner(&leg.joints[0], &leg.name),
+                "{f}: {} found at {}",
+                leg.joints[0],
+                leg.name
+            );
+        }
+    }
+}
+
 #[test]
 fn ers7_warns_about_placeholders_and_head_chain() {
     let report = urdf::inspect(corpus("aibo_ers7_dkotfis.urdf"), &LoadOptions::default()).unwrap();

@@ -175,17 +175,19 @@ pub struct Legs {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ForwardAxis {
-    /// The long axis of the rectangle of hips, signed towards positive base x or y.
+    /// The long axis of the rectangle of hips, pointing to the legs named front (`front`,
+    /// `fore`, `FL`/`FR`/`LF`/`RF`, against `rear`, `hind`, `back`, `RL`/`RR`/`HL`/`HR`/...),
+    /// or towards positive base x or y when the names do not say.
     #[default]
     Auto,
     /// Base +x.
-    #[serde(rename = "+x")]
+    #[serde(rename = "+x", alias = "x")]
     PlusX,
     /// Base -x.
     #[serde(rename = "-x")]
     MinusX,
     /// Base +y.
-    #[serde(rename = "+y")]
+    #[serde(rename = "+y", alias = "y")]
     PlusY,
     /// Base -y.
     #[serde(rename = "-y")]
@@ -215,6 +217,44 @@ pub(crate) fn rigid_groups(model: &RobotModel) -> (Vec<usize>, Vec<Pose>) {
         }
     }
     (head, pose)
+}
+
+/// Whether a leg's names say it is a front leg (`Some(true)`) or a rear one, from its
+/// joints' and their child links' names, hip first: the first name that says either wins.
+fn named_end(model: &RobotModel, joints: [usize; 3]) -> Option<bool> {
+    joints.iter().find_map(|&j| {
+        let joint = &model.joints[j];
+        end_in_name(&joint.name).or_else(|| end_in_name(&model.links[joint.child].name))
+    })
+}
+
+/// `Some(true)` for a name marking a front leg (`leftFrontLeg`, `FL_hip`, `fl_rotator`,
+/// `legRF1`), `Some(false)` for a rear one (`rear_left`, `RL_calf`, `hl_knee`, `legLB1`).
+fn end_in_name(name: &str) -> Option<bool> {
+    // Words: split at non-letters and where a lower-case letter meets an upper-case one.
+    let mut words: Vec<String> = Vec::new();
+    let mut prev_lower = false;
+    for ch in name.chars() {
+        if !ch.is_ascii_alphabetic() {
+            prev_lower = false;
+            words.push(String::new());
+            continue;
+        }
+        if ch.is_ascii_uppercase() && prev_lower {
+            words.push(String::new());
+        }
+        prev_lower = ch.is_ascii_lowercase();
+        match words.last_mut() {
+            Some(w) => w.push(ch.to_ascii_lowercase()),
+            None => words.push(ch.to_ascii_lowercase().to_string()),
+        }
+    }
+    words.iter().find_map(|w| match w.as_str() {
+        "front" | "fore" | "fl" | "fr" | "lf" | "rf" => Some(true),
+        "rear" | "hind" | "back" | "rl" | "rr" | "hl" | "hr" | "lh" | "rh" | "lb" | "rb" | "bl"
+        | "br" => Some(false),
+        _ => None,
+    })
 }
 
 struct Candidate {
@@ -396,7 +436,22 @@ pub fn find_legs(
                 sx += d.x.abs();
                 sy += d.y.abs();
             }
-            if sx >= sy { Vector::X } else { Vector::Y }
+            let axis = if sx >= sy { Vector::X } else { Vector::Y };
+            // The sign from the legs' names, where they all say front or rear, two each.
+            let ends: Vec<Option<bool>> = candidates
+                .iter()
+                .map(|c| named_end(model, c.joints))
+                .collect();
+            let named_front: Vec<Vector> = candidates
+                .iter()
+                .zip(&ends)
+                .filter(|(_, e)| **e == Some(true))
+                .map(|(c, _)| c.chain.hip())
+                .collect();
+            let along =
+                (named_front.iter().fold(Vector::ZERO, |a, b| a + *b) * 0.5 - centre).dot(axis);
+            let decisive = ends.iter().all(Option::is_some) && named_front.len() == 2;
+            if decisive && along < 0.0 { -axis } else { axis }
         }
     };
     let left = up.cross(forward);
@@ -437,4 +492,34 @@ pub fn find_legs(
         legs: [a, b, c, d],
         frame,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::end_in_name;
+
+    #[test]
+    fn leg_names_say_front_or_rear_in_the_usual_conventions() {
+        for front in [
+            "leftFrontLegMotor",
+            "FL_hip_joint",
+            "fl_rotator",
+            "legRF1",
+            "fore_leg",
+        ] {
+            assert_eq!(end_in_name(front), Some(true), "{front}");
+        }
+        for rear in [
+            "rightRearToe",
+            "RL_calf",
+            "hl_knee",
+            "legLB2",
+            "hind_left_hip",
+        ] {
+            assert_eq!(end_in_name(rear), Some(false), "{rear}");
+        }
+        for neither in ["hip", "leg1", "thigh_joint", "rotator", "base_link"] {
+            assert_eq!(end_in_name(neither), None, "{neither}");
+        }
+    }
 }
