@@ -1,6 +1,10 @@
 //! SVG plots of a run (plotters' SVG backend: text, no fonts needed).
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
+
+use crate::tasks::gait::GaitSample;
+use kestrel_sim::quadruped::LEGS;
 
 /// One line of a panel: a label and its (x, y) points.
 pub struct Series<'a> {
@@ -39,6 +43,90 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Space around a chart and for its tick labels, px: one layout for every panel, so the
+/// plotting area's size (which the equal-scale panels need) follows from the panel's.
+const MARGIN: u32 = 8;
+const X_LABELS: u32 = 32;
+const Y_LABELS: u32 = 64;
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+type Points = Vec<(f64, f64)>;
+
+/// The plotting area's size in `area`, px.
+fn plot_pixels(area: &Area) -> (u32, u32) {
+    let (w, h) = area.dim_in_pixel();
+    (
+        w.saturating_sub(2 * MARGIN + Y_LABELS).max(1),
+        h.saturating_sub(2 * MARGIN + X_LABELS).max(1),
+    )
+}
+
+/// Metres per pixel that fit both ranges into `pixels` at one scale.
+fn metres_per_pixel(x: (f64, f64), y: (f64, f64), pixels: (u32, u32)) -> f64 {
+    ((x.1 - x.0) / f64::from(pixels.0)).max((y.1 - y.0) / f64::from(pixels.1))
+}
+
+/// `r` widened about its centre to span `pixels` at `metres_per_pixel`.
+fn widen(r: (f64, f64), pixels: u32, metres_per_pixel: f64) -> (f64, f64) {
+    let half = 0.5 * metres_per_pixel * f64::from(pixels);
+    let mid = 0.5 * (r.0 + r.1);
+    (mid - half, mid + half)
+}
+
+/// One chart: `lines` drawn as lines, `dots` as small filled circles, each with a legend
+/// entry; colours by position in `lines` then `dots`.
+fn draw_chart(
+    area: &Area,
+    x_desc: &str,
+    y_desc: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+    lines: &[Series],
+    dots: &[Series],
+) -> Result<(), String> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(MARGIN)
+        .x_label_area_size(X_LABELS)
+        .y_label_area_size(Y_LABELS)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let mut colors = COLORS.iter().cycle();
+    for series in lines {
+        let color = colors.next().unwrap_or(&BLACK);
+        chart
+            .draw_series(LineSeries::new(series.points.iter().copied(), color))
+            .map_err(|e| e.to_string())?
+            .label(series.label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], color));
+    }
+    for series in dots {
+        let color = colors.next().unwrap_or(&BLACK);
+        chart
+            .draw_series(
+                series
+                    .points
+                    .iter()
+                    .map(|&p| Circle::new(p, 2, color.mix(0.6).filled())),
+            )
+            .map_err(|e| e.to_string())?
+            .label(series.label)
+            .legend(move |(x, y)| Circle::new((x + 9, y), 3, color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// Panels stacked vertically over a shared x axis, as an SVG document.
 pub fn stacked_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String, String> {
     let mut svg = String::new();
@@ -57,38 +145,21 @@ pub fn stacked_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String
                 .flat_map(|s| s.points.iter().map(|p| p.0)),
         );
         for (area, panel) in areas.iter().zip(panels) {
-            let (lo, hi) = range(
+            let y_range = range(
                 panel
                     .series
                     .iter()
                     .flat_map(|s| s.points.iter().map(|p| p.1)),
             );
-            let mut chart = ChartBuilder::on(area)
-                .margin(8)
-                .x_label_area_size(32)
-                .y_label_area_size(64)
-                .build_cartesian_2d(x_range.0..x_range.1, lo..hi)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc(x_desc)
-                .y_desc(panel.y_desc)
-                .draw()
-                .map_err(|e| e.to_string())?;
-            for (series, color) in panel.series.iter().zip(COLORS.iter().cycle()) {
-                chart
-                    .draw_series(LineSeries::new(series.points.iter().copied(), color))
-                    .map_err(|e| e.to_string())?
-                    .label(series.label)
-                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], color));
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| e.to_string())?;
+            draw_chart(
+                area,
+                x_desc,
+                panel.y_desc,
+                x_range,
+                y_range,
+                &panel.series,
+                &[],
+            )?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
@@ -137,9 +208,158 @@ pub fn hover_flight_svg(
     )
 }
 
+/// The gait evaluation episode: the torso's path seen from above, its speed over time, and
+/// each foot's locus in the body frame (side view, forward against up), dotted where the
+/// foot bears load. The path and the loci are drawn at equal scale on both axes, so their
+/// shapes are true; the four loci share one scale.
+pub fn gait_svg(samples: &[GaitSample]) -> Result<String, String> {
+    let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let caption = ("sans-serif", 16);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 1150)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root
+            .titled(
+                "kestrel gait: held-out episode of the tuned gait",
+                ("sans-serif", 22),
+            )
+            .map_err(err)?;
+        let (path_area, rest) = root.split_vertically(300);
+        let (speed_area, feet_area) = rest.split_vertically(250);
+
+        let path_area = path_area
+            .titled("torso path, top view (equal scale)", caption)
+            .map_err(err)?;
+        let path: Vec<(f64, f64)> = samples
+            .iter()
+            .map(|s| (f64::from(s.position_m[0]), f64::from(s.position_m[1])))
+            .collect();
+        let (x, y) = (
+            range(path.iter().map(|p| p.0)),
+            range(path.iter().map(|p| p.1)),
+        );
+        let px = plot_pixels(&path_area);
+        let mpp = metres_per_pixel(x, y, px);
+        draw_chart(
+            &path_area,
+            "x, world (m)",
+            "y, world (m)",
+            widen(x, px.0, mpp),
+            widen(y, px.1, mpp),
+            &[Series {
+                label: "torso (hip centre)",
+                points: path,
+            }],
+            &[],
+        )?;
+
+        let speed_area = speed_area
+            .titled("torso speed along the walking direction", caption)
+            .map_err(err)?;
+        let velocity: Vec<(f64, f64)> = samples
+            .iter()
+            .map(|s| (f64::from(s.time_s), f64::from(s.forward_speed_m_s)))
+            .collect();
+        // From the first step on: at t = 0 distance / time is 0 / 0.
+        let mean: Vec<(f64, f64)> = samples
+            .iter()
+            .filter(|s| s.time_s > 0.0)
+            .map(|s| (f64::from(s.time_s), f64::from(s.distance_m / s.time_s)))
+            .collect();
+        let x = range(velocity.iter().map(|p| p.0));
+        let y = range(velocity.iter().chain(&mean).map(|p| p.1));
+        draw_chart(
+            &speed_area,
+            "time (s)",
+            "speed (m/s)",
+            x,
+            y,
+            &[
+                Series {
+                    label: "velocity",
+                    points: velocity,
+                },
+                Series {
+                    label: "mean speed (distance / time)",
+                    points: mean,
+                },
+            ],
+            &[],
+        )?;
+
+        let feet_area = feet_area
+            .titled(
+                "foot loci in the body frame, from the joint angles (equal scale)",
+                caption,
+            )
+            .map_err(err)?;
+        let cells = feet_area.split_evenly((2, 2));
+        let loci: Vec<(Points, Points)> = (0..4)
+            .map(|l| {
+                let point = |s: &GaitSample| (f64::from(s.feet_m[l][0]), f64::from(s.feet_m[l][2]));
+                (
+                    samples.iter().map(point).collect(),
+                    samples
+                        .iter()
+                        .filter(|s| s.contacts[l])
+                        .map(point)
+                        .collect(),
+                )
+            })
+            .collect();
+        let ranges: Vec<_> = loci
+            .iter()
+            .map(|(line, _)| {
+                (
+                    range(line.iter().map(|p| p.0)),
+                    range(line.iter().map(|p| p.1)),
+                )
+            })
+            .collect();
+        let px = cells.first().map_or((1, 1), plot_pixels);
+        let mpp = ranges
+            .iter()
+            .map(|&(x, y)| metres_per_pixel(x, y, px))
+            .fold(0.0, f64::max);
+        for (l, (cell, (line, loaded))) in cells.iter().zip(loci).enumerate() {
+            let (x, y) = ranges[l];
+            draw_chart(
+                cell,
+                "forward (m)",
+                "up (m)",
+                widen(x, px.0, mpp),
+                widen(y, px.1, mpp),
+                &[Series {
+                    label: LEGS[l].name(),
+                    points: line,
+                }],
+                &[Series {
+                    label: "bearing load",
+                    points: loaded,
+                }],
+            )?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn equal_scale_ranges_give_both_axes_one_scale() {
+        let (x, y) = ((0.0, 4.0), (-0.1, 0.1));
+        let px = (800, 200);
+        let mpp = metres_per_pixel(x, y, px);
+        let (wx, wy) = (widen(x, px.0, mpp), widen(y, px.1, mpp));
+        assert!(((wx.1 - wx.0) / 800.0 - (wy.1 - wy.0) / 200.0).abs() < 1e-12);
+        // Every point still shows, centred.
+        assert!(wx.0 <= x.0 && wx.1 >= x.1 && wy.0 <= y.0 && wy.1 >= y.1);
+        assert!((wy.0 + wy.1).abs() < 1e-12);
+    }
 
     #[test]
     fn stacked_plot_has_every_label() {

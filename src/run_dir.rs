@@ -31,10 +31,27 @@ pub const CONFIG: &str = "config.toml";
 /// The resumable state, rewritten after every iteration (see [`crate::checkpoint`]).
 pub const CHECKPOINT: &str = "checkpoint.toml";
 
-/// Every file a run writes. `--force` removes these (and their temporary names) and nothing
-/// else: a run directory may hold the user's own files.
-pub const RUN_FILES: [&str; 7] = [
-    SUMMARY, CHECKPOINT, HISTORY, PARAMS, CURVE, TRAJECTORY, CONFIG,
+/// The hover run's plot of its held-out episode.
+pub const FLIGHT_PLOT: &str = "flight.svg";
+/// The gait run's plot of its held-out episode.
+pub const GAIT_PLOT: &str = "gait.svg";
+/// The page `kestrel replay` writes into a run directory by default.
+pub const REPLAY: &str = "replay.html";
+
+/// Every file a run writes, and the replay page made from it. `--force` removes these (and
+/// their temporary names) and nothing else: a run directory may hold the user's own files,
+/// but a plot or replay left from the previous run would pass for the new run's.
+pub const RUN_FILES: [&str; 10] = [
+    SUMMARY,
+    CHECKPOINT,
+    HISTORY,
+    PARAMS,
+    CURVE,
+    TRAJECTORY,
+    CONFIG,
+    FLIGHT_PLOT,
+    GAIT_PLOT,
+    REPLAY,
 ];
 
 /// The temporary name [`write_atomic`] writes `path` under before renaming it.
@@ -350,6 +367,8 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("kestrel-prepare-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join(CHECKPOINT), "x").unwrap();
+        std::fs::write(dir.join(GAIT_PLOT), "<svg/>").unwrap();
+        std::fs::write(dir.join(REPLAY), "<html/>").unwrap();
         std::fs::write(dir.join("notes.txt"), "mine").unwrap();
         assert_eq!(state(&dir), DirState::Unfinished);
         let err = prepare(&dir, false).unwrap_err();
@@ -364,6 +383,7 @@ mod tests {
         );
         prepare(&dir, true).unwrap();
         assert_eq!(state(&dir), DirState::Empty);
+        assert!(!dir.join(GAIT_PLOT).exists() && !dir.join(REPLAY).exists());
         assert!(dir.join("notes.txt").exists());
         std::fs::remove_dir_all(dir).unwrap();
     }

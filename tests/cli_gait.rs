@@ -67,6 +67,7 @@ fn gait_writes_the_run_directory_and_eval_reproduces_it() {
         "history.csv",
         "params.toml",
         "curve.svg",
+        "gait.svg",
         "trajectory.csv",
         "config.toml",
     ] {

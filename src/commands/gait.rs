@@ -12,7 +12,8 @@ use crate::commands::search::{self, SearchTask, TaskReport};
 use crate::error::InputError;
 use crate::run_dir;
 use crate::tasks::gait::{
-    GaitRunConfig, GaitTask, GaitTrajectoryRow, RobustnessRow, gait_scale, robustness, score,
+    GaitEpisode, GaitRunConfig, GaitTask, GaitTrajectoryRow, RobustnessRow, gait_samples,
+    gait_scale, robustness, score,
 };
 
 /// The `eval` block of a gait summary.
@@ -116,11 +117,20 @@ impl SearchTask for Gait {
             robustness(task, theta, sweep_seeds, pool)
         };
         let mut trajectory = Vec::new();
+        let mut observations = Vec::new();
         if let Some(&seed) = seeds.first() {
-            task.episode(theta, seed, |obs, _| {
-                trajectory.push(GaitTrajectoryRow::from_observation(obs));
+            let episode = task.episode_watched(theta, seed, |_, obs, action| {
+                if action.is_some() {
+                    trajectory.push(GaitTrajectoryRow::from_observation(obs));
+                }
+                observations.push(*obs);
             });
+            // A diverged step's observation is blank (zeros), not a place the robot went.
+            if matches!(episode, GaitEpisode::Ran(m) if m.diverged) {
+                observations.pop();
+            }
         }
+        let samples = gait_samples(&task.robot().legs, &observations);
         let eval = GaitEvalBlock {
             objective: after.objective,
             initial_objective: before.objective,
@@ -159,7 +169,15 @@ impl SearchTask for Gait {
         Ok(TaskReport {
             held_out: [before.objective, after.objective],
             eval: serde_json::to_value(&eval)?,
-            files: vec![(run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?)],
+            files: vec![
+                (run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?),
+                (
+                    run_dir::GAIT_PLOT,
+                    crate::plots::gait_svg(&samples)
+                        .map_err(|e| anyhow::anyhow!("cannot draw the gait plot: {e}"))?
+                        .into_bytes(),
+                ),
+            ],
             message,
             summary: [(
                 "robot".to_owned(),

@@ -118,7 +118,7 @@ impl SearchTask for Hover {
             files: vec![
                 (run_dir::TRAJECTORY, run_dir::rows_csv(&trajectory)?),
                 (
-                    "flight.svg",
+                    run_dir::FLIGHT_PLOT,
                     crate::plots::hover_flight_svg(&trajectory)
                         .map_err(|e| anyhow::anyhow!("cannot draw the flight plot: {e}"))?
                         .into_bytes(),

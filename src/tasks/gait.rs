@@ -9,7 +9,9 @@ use kestrel_policies::gait::{GaitController, GaitLocus, PARAM_NAMES, leg_length}
 use kestrel_sim::quadruped::{
     EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation, QuadrupedRobot,
 };
+use kestrel_sim::urdf::Legs;
 use kestrel_sim::{Env, EnvPool};
+use rapier3d::math::{Rotation, Vector};
 use serde::{Deserialize, Serialize};
 
 use crate::config::{RunConfig, Task, resolve};
@@ -304,16 +306,34 @@ impl GaitTask {
         seed: u64,
         mut record: impl FnMut(&QuadrupedObservation, &[f32; 12]),
     ) -> GaitEpisode {
+        self.episode_watched(params, seed, |_, obs, action| {
+            if let Some(action) = action {
+                record(obs, action);
+            }
+        })
+    }
+
+    /// [`Self::episode`], showing `watch` the env too, and the state after the reset
+    /// (with no action) as well as after every control step (with the action that led
+    /// to it). The replay and the run's plots record through this, so they see exactly
+    /// the episode the search's scoring runs.
+    pub fn episode_watched(
+        &self,
+        params: &[f64],
+        seed: u64,
+        mut watch: impl FnMut(&QuadrupedEnv, &QuadrupedObservation, Option<&[f32; 12]>),
+    ) -> GaitEpisode {
         let mut controller = match self.controller(params) {
             Ok(c) => c,
             Err(message) => return GaitEpisode::Invalid(message),
         };
         self.pool.with(|env| {
             let mut obs = env.reset(seed);
+            watch(env, &obs, None);
             loop {
                 let action = controller.act(&obs);
                 let step = env.step(&action);
-                record(&step.observation, &action);
+                watch(env, &step.observation, Some(&action));
                 obs = step.observation;
                 if step.terminated || step.truncated {
                     return GaitEpisode::Ran(env.metrics());
@@ -520,6 +540,71 @@ impl GaitTrajectoryRow {
     }
 }
 
+/// One instant of a recorded gait episode, as the plots and the replay show it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitSample {
+    /// Time, s.
+    pub time_s: f32,
+    /// Torso (hip centre) position in the world, m.
+    pub position_m: [f32; 3],
+    /// Forward progress since the start along the initial walking direction, m: the
+    /// episode's distance as the env scores it.
+    pub distance_m: f32,
+    /// Torso velocity along the initial walking direction, m/s.
+    pub forward_speed_m_s: f32,
+    /// Torso roll and pitch, degrees.
+    pub roll_pitch_deg: [f32; 2],
+    /// Each foot point relative to the hip centre in the body frame (forward, left, up), m,
+    /// legs in [`LEGS`](kestrel_sim::quadruped::LEGS) order. From the measured joint angles
+    /// through the leg chain's forward kinematics: where the feet went, not where the
+    /// locus asked them to go.
+    pub feet_m: [[f32; 3]; 4],
+    /// Whether each foot bears load.
+    pub contacts: [bool; 4],
+}
+
+/// The samples of an episode's observations, the first being the state after the reset
+/// (it fixes the start and the walking direction, as the env does at reset).
+pub fn gait_samples(legs: &Legs, observations: &[QuadrupedObservation]) -> Vec<GaitSample> {
+    let Some(first) = observations.first() else {
+        return Vec::new();
+    };
+    let start = Vector::from_array(first.torso_position);
+    // The body frame's forward axis in the world, made horizontal: the env's walking
+    // direction, so `distance_m` is its distance.
+    let [qx, qy, qz, qw] = first.torso_orientation;
+    let f = Rotation::from_xyzw(qx, qy, qz, qw) * Vector::X;
+    let forward = Vector::new(f.x, f.y, 0.0).normalize_or(Vector::X);
+    let hips = legs
+        .legs
+        .iter()
+        .map(|l| l.chain.hip())
+        .fold(Vector::ZERO, |a, b| a + b)
+        * 0.25;
+    observations
+        .iter()
+        .map(|o| {
+            let q = &o.joint_positions;
+            let feet = std::array::from_fn(|l| {
+                let foot = legs.legs[l]
+                    .chain
+                    .foot_position([q[3 * l], q[3 * l + 1], q[3 * l + 2]]);
+                legs.frame.from_base(foot - hips).to_array()
+            });
+            let p = Vector::from_array(o.torso_position);
+            GaitSample {
+                time_s: o.time,
+                position_m: o.torso_position,
+                distance_m: (p - start).dot(forward),
+                forward_speed_m_s: Vector::from_array(o.torso_linvel).dot(forward),
+                roll_pitch_deg: o.roll_pitch.map(f32::to_degrees),
+                feet_m: feet,
+                contacts: o.foot_contacts,
+            }
+        })
+        .collect()
+}
+
 /// Parameters as (name, value) pairs, in parameter order.
 pub fn named_params(params: &[f64]) -> Vec<(&'static str, f64)> {
     PARAM_NAMES
@@ -563,6 +648,54 @@ mod tests {
         let excess = f64::from(0.3f32) - 0.1;
         assert!((t.episode_score(&ran(2.0, false, 0.3)) - (2.0 / s - excess)).abs() < 1e-9);
         assert_eq!(t.episode_score(&GaitEpisode::Invalid("x".into())), -0.5);
+    }
+
+    #[test]
+    fn samples_measure_the_episode_as_the_env_does() {
+        let env = QuadrupedConfig {
+            episode_s: 1.0,
+            ..Default::default()
+        };
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
+        let t = GaitTask::new(
+            QuadrupedRobot::load(urdf, &env).unwrap(),
+            env,
+            GaitObjectiveSection::default(),
+        );
+        let params = t.default_params();
+        let mut observations = Vec::new();
+        let GaitEpisode::Ran(m) = t.episode_watched(&params, 5, |_, obs, _| {
+            observations.push(*obs);
+        }) else {
+            panic!("the default gait is valid");
+        };
+        assert_eq!(
+            observations.len(),
+            m.steps + 1,
+            "the reset, then every step"
+        );
+        let samples = gait_samples(&t.robot.legs, &observations);
+        assert_eq!(samples.len(), observations.len());
+        let last = samples.last().unwrap();
+        assert!(m.distance_m > 0.02, "{m:?}");
+        assert!(
+            (last.distance_m - m.distance_m).abs() < 1e-5,
+            "{last:?} vs {m:?}"
+        );
+        assert_eq!(samples[0].distance_m, 0.0);
+        // Feet below the hips, front feet ahead of them and rear feet behind, left feet to
+        // the left: the body frame's axes, from the joint angles.
+        for s in &samples {
+            for (l, foot) in s.feet_m.iter().enumerate() {
+                let leg = kestrel_sim::quadruped::LEGS[l];
+                assert!(foot[2] < -0.05, "{leg:?} {foot:?}");
+                assert_eq!(foot[0] > 0.0, leg.is_front(), "{leg:?} {foot:?}");
+                assert_eq!(foot[1] > 0.0, leg.is_left(), "{leg:?} {foot:?}");
+            }
+        }
+        // Some foot bears load at some time, and not every foot all the time: a trot.
+        assert!(samples.iter().any(|s| s.contacts.iter().any(|&c| c)));
+        assert!(samples.iter().any(|s| s.contacts.iter().any(|&c| !c)));
     }
 
     #[test]
