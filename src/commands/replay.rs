@@ -4,11 +4,13 @@ use std::path::{Path, PathBuf};
 
 use kestrel_optim::SeedStreams;
 use kestrel_policies::HOVER_PARAM_NAMES;
+use kestrel_policies::gait::PARAM_NAMES;
 
 use crate::config::{self, Task};
 use crate::error::InputError;
-use crate::replay::{hover_scene, render_html};
+use crate::replay::{gait_scene, hover_scene, render_html};
 use crate::run_dir;
+use crate::tasks::gait::GaitRunConfig;
 use crate::tasks::hover::HoverRunConfig;
 
 /// Runs `kestrel replay`; returns the page's path.
@@ -30,6 +32,14 @@ pub fn run(dir: &Path, out: Option<&Path>) -> anyhow::Result<PathBuf> {
             let seed = SeedStreams::new(config.search.seed).held_out_seeds(1)[0];
             hover_scene(&config, &task, &params, seed)?
         }
+        Task::Gait => {
+            let config: GaitRunConfig = config::load(&config_path, &[])?;
+            let task = config.task_instance()?;
+            let params = run_dir::read_params(&params_path, "gait", &PARAM_NAMES)?;
+            // The episode trajectory.csv and gait.svg show: the first held-out seed.
+            let seed = SeedStreams::new(config.search.seed).held_out_seeds(1)[0];
+            gait_scene(&task, &params, seed)?
+        }
         other => {
             return Err(InputError::new(format!(
                 "{}: kestrel replay does not replay {} runs",
@@ -39,7 +49,7 @@ pub fn run(dir: &Path, out: Option<&Path>) -> anyhow::Result<PathBuf> {
             .into());
         }
     };
-    let out = out.map_or_else(|| dir.join("replay.html"), Path::to_path_buf);
+    let out = out.map_or_else(|| dir.join(run_dir::REPLAY), Path::to_path_buf);
     run_dir::write_atomic(&out, render_html(&scene)?.as_bytes())
         .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", out.display()))?;
     Ok(out)

@@ -82,6 +82,7 @@ pub fn hover_scene(
         title: format!("kestrel hover: {} (held-out episode)", body.name),
         ground_z: -3.0,
         ground_half_width: 6.0,
+        grid_m: 1.0,
         bodies: vec![SceneBody {
             name: body.name,
             shapes,

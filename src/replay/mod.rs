@@ -3,9 +3,11 @@
 //! A run is a pure function of its config and parameters, so the replay re-simulates the
 //! held-out episode whose numbers are in `trajectory.csv` rather than storing poses in the run.
 
+mod gait;
 mod hover;
 mod scene;
 
+pub use gait::gait_scene;
 pub use hover::hover_scene;
 pub use scene::{Frame, Primitive, Scene, SceneBody, pose_array};
 
@@ -30,6 +32,7 @@ mod tests {
             title: "t </script> x".into(),
             ground_z: 0.0,
             ground_half_width: 3.0,
+            grid_m: 1.0,
             bodies: vec![],
             frames: vec![],
         };

@@ -122,6 +122,9 @@ pub struct Scene {
     pub ground_z: f32,
     /// Half width of the ground grid, m.
     pub ground_half_width: f32,
+    /// Spacing of the ground grid's lines, m: about the robot's size, so its motion over
+    /// the ground shows.
+    pub grid_m: f32,
     /// The bodies.
     pub bodies: Vec<SceneBody>,
     /// The frames, in time order.
