@@ -51,7 +51,7 @@ pub struct SearchArgs {
     /// The task config (TOML). With --resume, optional: if given, it must match the run's.
     #[arg(long, value_name = "FILE", required_unless_present = "resume")]
     pub config: Option<PathBuf>,
-    /// Run directory to write (default: runs/<task>-<UTC time>).
+    /// Run directory to write (default: runs/TASK-YYYYMMDDTHHMMSSZ).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the unfinished run in DIR from its checkpoint (after Ctrl-C, SIGTERM or a
@@ -124,7 +124,7 @@ pub struct GradientArgs {
     /// The study config (TOML, `task = "gradient"`).
     #[arg(long, value_name = "FILE")]
     pub config: PathBuf,
-    /// Directory for study.json and study.svg (default: runs/gradient-<UTC time>).
+    /// Directory for study.json and study.svg (default: runs/gradient-YYYYMMDDTHHMMSSZ).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Override a config key by its dotted path; VALUE is parsed as TOML.
