@@ -1,16 +1,12 @@
 //! `kestrel inspect` as a user runs it: the real binary on the project's Aibo and on every
 //! file of the shared URDF corpus (`../shared/urdf-corpus`, beside the repository).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn kestrel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the kestrel binary runs")
-}
+use common::{kestrel, stderr};
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn corpus() -> PathBuf {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus");
@@ -26,10 +22,6 @@ fn inspect_json(path: &Path) -> (Output, Option<serde_json::Value>) {
     let o = kestrel(&["inspect", "--json", path.to_str().unwrap()]);
     let json = serde_json::from_slice(&o.stdout).ok();
     (o, json)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 #[test]

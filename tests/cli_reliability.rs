@@ -4,31 +4,15 @@
 //! on), non-finite steps (no params.toml), completed runs (never overwritten unless forced),
 //! and resumes with a different config or an edited URDF (refused).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{kestrel, kestrel_command, scratch, stderr, summary};
+
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use kestrel::checkpoint::Checkpoint;
-
-fn bin() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_kestrel"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
-
-fn kestrel(args: &[&str]) -> Output {
-    bin().args(args).output().expect("the kestrel binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kestrel-rel-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A run long enough to interrupt (about 40 short iterations), short enough for CI.
 const RUN: [&str; 10] = [
@@ -55,7 +39,7 @@ fn hover_args(out: &Path) -> Vec<String> {
 }
 
 fn spawn(args: &[String]) -> Child {
-    bin()
+    kestrel_command()
         .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -112,10 +96,6 @@ fn history_without_time(dir: &Path) -> Vec<String> {
             cols.join(",")
         })
         .collect()
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
 /// An uninterrupted reference run into `dir`.

@@ -2,30 +2,18 @@
 //! naming the file (or `--set`), the key with line and column where the file has it, and what
 //! was expected; never panic, never leave a run directory behind.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn kestrel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the kestrel binary runs")
-}
+use common::{kestrel, scratch, stderr};
 
-/// A scratch directory for one test, empty.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kestrel-cfg-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use std::path::Path;
 
 /// Runs `kestrel hover` on a config with `body` (and `extra` arguments) in a scratch
 /// directory; asserts exit code 2, a one-message error with each of `expected`, no panic and
 /// no run directory. Returns the message.
 fn refused(name: &str, body: &str, extra: &[&str], expected: &[&str]) -> String {
     let dir = scratch(name);
+    std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("c.toml");
     std::fs::write(&config, body).unwrap();
     let out = dir.join("run");
@@ -39,7 +27,7 @@ fn refused(name: &str, body: &str, extra: &[&str], expected: &[&str]) -> String 
     ];
     args.extend(extra);
     let o = kestrel(&args);
-    let msg = String::from_utf8_lossy(&o.stderr).into_owned();
+    let msg = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{name}: {msg}");
     assert!(msg.starts_with("error: "), "{name}: {msg}");
     assert_eq!(
@@ -246,6 +234,7 @@ fn missing_urdf_is_located_and_named() {
 #[test]
 fn malformed_urdf_names_the_file_and_key() {
     let dir = scratch("urdf-bad-file");
+    std::fs::create_dir_all(&dir).unwrap();
     let urdf = dir.join("broken.urdf");
     std::fs::write(&urdf, "<robot name=\"x\"><link name=").unwrap();
     let set = format!("robot.urdf={}", urdf.display());
@@ -306,7 +295,7 @@ fn unusable_method_is_refused_before_the_run_starts() {
 #[test]
 fn missing_config_file_is_named() {
     let o = kestrel(&["hover", "--config", "no/such/config.toml", "--quiet"]);
-    let msg = String::from_utf8_lossy(&o.stderr);
+    let msg = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{msg}");
     assert!(msg.contains("no/such/config.toml"), "{msg}");
     assert!(msg.contains("cannot read config"), "{msg}");
@@ -327,7 +316,7 @@ fn malformed_command_lines_exit_2() {
         &["hover", "--resume", "x", "--out", "y"],
     ] {
         let o = kestrel(args);
-        let msg = String::from_utf8_lossy(&o.stderr);
+        let msg = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {msg}");
         assert!(!msg.contains("panicked"), "{msg}");
     }
@@ -336,6 +325,7 @@ fn malformed_command_lines_exit_2() {
 #[test]
 fn eval_refuses_unusable_parameter_files() {
     let dir = scratch("eval-params");
+    std::fs::create_dir_all(&dir).unwrap();
     let params = dir.join("params.toml");
     let mut nan_params = String::from("task = \"hover\"\n[params]\n");
     for name in kestrel::policies::HOVER_PARAM_NAMES {
@@ -362,7 +352,7 @@ fn eval_refuses_unusable_parameter_files() {
             "--episodes",
             "1",
         ]);
-        let msg = String::from_utf8_lossy(&o.stderr);
+        let msg = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{name}: {msg}");
         assert!(
             msg.contains("params.toml") && msg.contains(expected),

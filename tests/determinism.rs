@@ -2,34 +2,43 @@
 //! run on another thread count write byte-identical params.toml and history (less the
 //! wall-clock column), and the same summary numbers.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kestrel-det-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use common::{kestrel, scratch, stderr, summary};
+
+use std::path::Path;
 
 /// A short hover run of `method` on `threads` threads into `out`.
 fn run(method: &str, threads: u16, out: &Path, config: &str) {
     let method = format!("search.method=\"{method}\"");
     let threads = threads.to_string();
-    let o = Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["hover", "--config", config, "--out", out.to_str().unwrap()])
-        .args(["--set", &method])
-        .args(["--set", "search.iterations=6", "--set", "search.episodes=3"])
+    let o = kestrel(&[
+        "hover",
+        "--config",
+        config,
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        &method,
+        "--set",
+        "search.iterations=6",
+        "--set",
+        "search.episodes=3",
         // `common` seeding: fresh scenarios every iteration, so the iteration's seeds matter.
-        .args(["--set", "search.seeding=\"common\""])
-        .args(["--set", "env.episode_steps=200", "--set", "eval.episodes=3"])
-        .args(["--threads", &threads, "--quiet"])
-        .output()
-        .expect("the kestrel binary runs");
+        "--set",
+        "search.seeding=\"common\"",
+        "--set",
+        "env.episode_steps=200",
+        "--set",
+        "eval.episodes=3",
+        "--threads",
+        &threads,
+        "--quiet",
+    ]);
     assert!(
         o.status.success(),
         "{method} on {threads} threads: {}",
-        String::from_utf8_lossy(&o.stderr)
+        stderr(&o)
     );
 }
 
@@ -45,13 +54,12 @@ fn fingerprint(dir: &Path) -> (Vec<u8>, Vec<String>, Vec<String>) {
             c.join(",")
         })
         .collect();
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let summary = ["rollouts", "failed_rollouts", "initial", "final", "eval"]
+    let s = summary(dir);
+    let numbers = ["rollouts", "failed_rollouts", "initial", "final", "eval"]
         .iter()
         .map(|k| s[k].to_string())
         .collect();
-    (params, history, summary)
+    (params, history, numbers)
 }
 
 fn check(method: &str, config: &str) {
@@ -66,9 +74,7 @@ fn check(method: &str, config: &str) {
     assert_eq!(two, again, "{method}: repeated run");
     assert_eq!(one.1.len(), 7, "{method}: 6 history rows");
     // The search moved: comparing two untouched initial vectors would prove nothing.
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dirs[0].1.join("summary.json")).unwrap())
-            .unwrap();
+    let s = summary(&dirs[0].1);
     assert_ne!(
         s["initial"]["params"], s["final"]["params"],
         "{method}: no step taken"

@@ -1,47 +1,50 @@
 //! A gait run is a pure function of its config: for every estimator the gait task takes, a
 //! run on 1 thread and one on 2 write byte-identical params.toml and the same summary numbers.
 
+mod common;
+
+use common::{kestrel, scratch, stderr, summary};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn run(method: &str, threads: u16, out: &Path) {
     let method_key = format!("search.method=\"{method}\"");
-    let o = Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args([
-            "gait",
-            "--config",
-            "configs/gait.toml",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args(["--set", &method_key, "--set", "search.seeding=\"common\""])
-        .args(["--set", "search.iterations=2", "--set", "search.episodes=1"])
-        .args([
-            "--set",
-            "search.perturbations=12",
-            "--set",
-            "env.episode_s=1.0",
-        ])
-        .args([
-            "--set",
-            "eval.episodes=2",
-            "--set",
-            "eval.robustness_episodes=0",
-        ])
-        .args(["--threads", &threads.to_string(), "--quiet"])
-        .output()
-        .expect("the kestrel binary runs");
+    let threads_arg = threads.to_string();
+    let o = kestrel(&[
+        "gait",
+        "--config",
+        "configs/gait.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        &method_key,
+        "--set",
+        "search.seeding=\"common\"",
+        "--set",
+        "search.iterations=2",
+        "--set",
+        "search.episodes=1",
+        "--set",
+        "search.perturbations=12",
+        "--set",
+        "env.episode_s=1.0",
+        "--set",
+        "eval.episodes=2",
+        "--set",
+        "eval.robustness_episodes=0",
+        "--threads",
+        &threads_arg,
+        "--quiet",
+    ]);
     assert!(
         o.status.success(),
         "{method} on {threads} threads: {}",
-        String::from_utf8_lossy(&o.stderr)
+        stderr(&o)
     );
 }
 
 fn summary_numbers(dir: &Path) -> Vec<String> {
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let s = summary(dir);
     ["rollouts", "failed_rollouts", "initial", "final", "eval"]
         .iter()
         .map(|k| s[k].to_string())
@@ -60,11 +63,7 @@ fn gait_runs_are_bit_identical_on_one_and_two_threads_for_every_estimator() {
         let dirs: Vec<PathBuf> = [1u16, 2]
             .iter()
             .map(|t| {
-                let d = std::env::temp_dir().join(format!(
-                    "kestrel-gait-det-{}-{method}-{t}",
-                    std::process::id()
-                ));
-                let _ = std::fs::remove_dir_all(&d);
+                let d = scratch(&format!("{method}-{t}"));
                 run(method, *t, &d);
                 d
             })

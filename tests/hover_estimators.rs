@@ -1,8 +1,11 @@
 //! Every estimator on the hover task: the per-estimator configs load and validate, the
 //! lr-action score agrees with finite differences, and `kestrel hover` runs lr-action.
 
+mod common;
+
+use common::{kestrel, scratch, stderr, summary};
+
 use std::path::Path;
-use std::process::Command;
 
 use kestrel::config::load;
 use kestrel::optim::linalg::cosine;
@@ -108,33 +111,27 @@ fn lr_action_agrees_with_central_differences_on_hover() {
 
 #[test]
 fn kestrel_hover_runs_lr_action() {
-    let dir = std::env::temp_dir().join(format!("kestrel-test-{}-lr-action", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let o = Command::new(env!("CARGO_BIN_EXE_kestrel"))
-        .args([
-            "hover",
-            "--config",
-            "configs/hover-lr-action.toml",
-            "--out",
-            dir.to_str().unwrap(),
-            "--set",
-            "search.iterations=3",
-            "--set",
-            "search.episodes=2",
-            "--set",
-            "env.episode_steps=100",
-            "--set",
-            "eval.episodes=2",
-            "--threads",
-            "2",
-            "--quiet",
-        ])
-        .current_dir(root())
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let dir = scratch("lr-action");
+    let o = kestrel(&[
+        "hover",
+        "--config",
+        "configs/hover-lr-action.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "search.iterations=3",
+        "--set",
+        "search.episodes=2",
+        "--set",
+        "env.episode_steps=100",
+        "--set",
+        "eval.episodes=2",
+        "--threads",
+        "2",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = summary(&dir);
     assert_eq!(summary["method"], "lr-action");
     assert_eq!(summary["iterations"], 3);
     // 3 iterations of 2 scenarios x 4 explorations, plus theta scored on each iteration's 2.

@@ -7,16 +7,25 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// A `Command` for the kestrel binary, set to run from the workspace root, for tests that
+/// need more than [`kestrel`] gives: a spawned child to signal or kill, piped streams.
+pub fn kestrel_command() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_kestrel"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
 /// Runs the kestrel binary with `args` from the workspace root.
 pub fn kestrel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kestrel"))
+    kestrel_command()
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("the kestrel binary runs")
 }
 
-/// A fresh (removed if present) temporary directory path unique to this test process.
+/// A fresh (removed if present) temporary directory path unique to this test process. Each
+/// test file is its own process, so files never collide; `name` must differ between the tests
+/// of one file.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("kestrel-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
