@@ -5,9 +5,10 @@
 //! running in parallel in this binary do not see each other's allocations.
 //!
 //! The quadruped steps rapier's multibody pipeline, which allocates inside its own solver
-//! (nalgebra's dynamic mass matrix and LU, 16 times a physics step in rapier 0.36). There the
-//! test attributes each allocation to the innermost named frame of its backtrace and requires
-//! that none is kestrel's, and that rapier's are a fixed number per step, not growing.
+//! (nalgebra's dynamic mass matrix and LU, 16 times a physics step in a release build of
+//! rapier 0.36; more with debug assertions, which add validation copies). There the test
+//! attributes each allocation to the innermost engine or kestrel frame of its backtrace and
+//! requires that none is kestrel's, and that rapier's are about the same number every step.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -36,35 +37,33 @@ thread_local! {
     static CULPRIT: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
 }
 
-/// Crates whose frames say nothing about who asked for the memory.
-const PLUMBING: [&str; 7] = [
-    "std",
-    "core",
-    "alloc",
-    "hashbrown",
-    "no_alloc",
-    "__rustc",
-    "__rust_alloc",
-];
 /// The physics engine and its linear algebra.
 const ENGINE: [&str; 4] = ["rapier3d", "parry3d", "nalgebra", "simba"];
 
-/// The crate of a symbol such as `<rapier3d::x::Y as core::Clone>::clone` or `kestrel_sim::f`.
+/// The crate of a symbol such as `rapier3d::x::Y::f`, `<rapier3d::x::Y as Clone>::clone` or
+/// `<T as alloc::slice::ConvertVec>::to_vec` (whose "crate", `T as alloc`, is none).
 fn crate_of(symbol: &str) -> &str {
     let s = symbol.trim_start_matches('<');
     s.split("::").next().unwrap_or(s)
 }
 
+/// Attributes the allocation being made to the innermost frame of the engine or of kestrel:
+/// the std, alloc and generic frames between it and the allocator say nothing about who
+/// asked. With neither on the stack (the test's own code), it counts as kestrel's.
 fn attribute() {
     let trace = std::backtrace::Backtrace::force_capture().to_string();
-    // Frames look like `  12: rapier3d::dynamics::Multibody::update_acceleration`.
+    // Frames look like `  12: rapier3d::dynamics::Multibody::update_acceleration`, each
+    // followed, with debug info, by `at FILE:LINE:COLUMN`.
     let asker = trace
         .lines()
-        .filter_map(|l| l.trim().split_once(": ").map(|(_, symbol)| symbol))
-        .find(|symbol| !PLUMBING.contains(&crate_of(symbol)))
-        .unwrap_or("");
+        .filter_map(|l| {
+            l.trim()
+                .split_once(": ")
+                .map(|(_, symbol)| crate_of(symbol))
+        })
+        .find(|c| ENGINE.contains(c) || c.starts_with("kestrel"));
     let (ours, engine) = ATTRIBUTED.with(Cell::get);
-    if ENGINE.contains(&crate_of(asker)) {
+    if asker.is_some_and(|c| ENGINE.contains(&c)) {
         ATTRIBUTED.with(|a| a.set((ours, engine + 1)));
     } else {
         ATTRIBUTED.with(|a| a.set((ours + 1, engine)));
