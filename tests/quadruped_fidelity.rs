@@ -17,8 +17,8 @@ use kestrel_sim::terrain::TerrainConfig;
 
 const TOLERANCE: f32 = 0.05;
 
-/// A fast gait learned by `kestrel gait --config configs/gait.toml` (0.48 m/s held out):
-/// it stresses the contacts more than the slow default gait does.
+/// A fast gait an earlier `kestrel gait --config configs/gait.toml` run learned (0.48 m/s
+/// held out): it stresses the contacts more than the slow default gait does.
 const LEARNED_GAIT: [f32; 12] = [
     0.020270, 0.009137, 0.006875, 0.023205, -0.034809, 0.019588, 0.103651, 0.065548, 0.109801,
     0.092921, 0.323276, 0.586784,
