@@ -3,6 +3,7 @@
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, run_episode};
 use kestrel_sim::terrain::TerrainConfig;
+use kestrel_sim::urdf::ForwardAxis;
 
 fn aibo() -> String {
     format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
@@ -155,6 +156,19 @@ fn config_deserialises_with_defaults_and_denies_unknown_keys() {
     let t: QuadrupedConfig =
         serde_json::from_str(r#"{"terrain": {"kind": "rough", "amplitude_m": 0.02}}"#).unwrap();
     assert!(matches!(t.terrain, TerrainConfig::Rough { .. }));
+    // configs/gait.toml documents "x" and "y" as well as the signed spellings.
+    for (text, axis) in [
+        ("x", ForwardAxis::PlusX),
+        ("+x", ForwardAxis::PlusX),
+        ("-x", ForwardAxis::MinusX),
+        ("y", ForwardAxis::PlusY),
+        ("-y", ForwardAxis::MinusY),
+        ("auto", ForwardAxis::Auto),
+    ] {
+        let c: QuadrupedConfig =
+            serde_json::from_str(&format!(r#"{{"forward": "{text}"}}"#)).unwrap();
+        assert_eq!(c.forward, axis, "{text}");
+    }
 }
 
 #[test]
