@@ -624,7 +624,19 @@ mod tests {
     use super::*;
 
     fn task(objective: GaitObjectiveSection) -> GaitTask {
-        let env = QuadrupedConfig::default();
+        aibo_task(QuadrupedConfig::default(), objective)
+    }
+
+    /// The bundled Aibo's gait task with `episode_s` episodes and the default objective.
+    fn short_task(episode_s: f32) -> GaitTask {
+        let env = QuadrupedConfig {
+            episode_s,
+            ..Default::default()
+        };
+        aibo_task(env, GaitObjectiveSection::default())
+    }
+
+    fn aibo_task(env: QuadrupedConfig, objective: GaitObjectiveSection) -> GaitTask {
         let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
         GaitTask::new(QuadrupedRobot::load(urdf, &env).unwrap(), env, objective)
     }
@@ -657,16 +669,7 @@ mod tests {
 
     #[test]
     fn samples_measure_the_episode_as_the_env_does() {
-        let env = QuadrupedConfig {
-            episode_s: 1.0,
-            ..Default::default()
-        };
-        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
-        let t = GaitTask::new(
-            QuadrupedRobot::load(urdf, &env).unwrap(),
-            env,
-            GaitObjectiveSection::default(),
-        );
+        let t = short_task(1.0);
         let params = t.default_params();
         let mut observations = Vec::new();
         let GaitEpisode::Ran(m) = t.episode_watched(&params, 5, |_, obs, _| {
@@ -728,16 +731,7 @@ mod tests {
 
     #[test]
     fn pooled_episodes_match_fresh_worlds_on_any_thread_count() {
-        let env = QuadrupedConfig {
-            episode_s: 1.5,
-            ..Default::default()
-        };
-        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
-        let t = GaitTask::new(
-            QuadrupedRobot::load(urdf, &env).unwrap(),
-            env,
-            GaitObjectiveSection::default(),
-        );
+        let t = short_task(1.5);
         // The default gait, and one crouched so low and so fast that it falls: a pooled world
         // must come back clean from either.
         let walk = t.default_params();
