@@ -219,8 +219,7 @@ fn stepping_a_warm_quadruped_allocates_nothing_in_kestrel() {
     let mut env = QuadrupedEnv::from_urdf(aibo, QuadrupedConfig::default()).unwrap();
     let legs = env.robot().legs.clone();
     let mut gait = GaitController::new(&legs, GaitLocus::default_for(&legs)).unwrap();
-    env.set_initial_joints(gait.targets(0.0));
-    gait.reset();
+    env.set_initial_joints(gait.starting_posture());
     let mut obs = env.reset(0);
     // Warm: the first steps size rapier's buffers and make the feet's contact pairs.
     for _ in 0..50 {

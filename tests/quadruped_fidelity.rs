@@ -59,9 +59,8 @@ fn run(config: &QuadrupedConfig, locus: Option<GaitLocus>, trot: bool) -> Outcom
     let legs = env.robot().legs.clone();
     let locus = locus.unwrap_or_else(|| GaitLocus::default_for(&legs));
     let mut gait = GaitController::new(&legs, locus).expect("a valid gait");
-    let posture = gait.targets(0.0);
+    let posture = gait.starting_posture();
     env.set_initial_joints(posture);
-    gait.reset();
     let mut obs = env.reset(1);
     loop {
         let action = if trot { gait.act(&obs) } else { posture };

@@ -329,8 +329,7 @@ impl GaitTask {
         };
         // Start standing in the gait's first posture, as a robot does before it sets off,
         // rather than on straight legs it would spend the first steps crouching from.
-        let posture = controller.targets(0.0);
-        controller.reset();
+        let posture = controller.starting_posture();
         self.pool.with(|env| {
             env.set_initial_joints(posture);
             let mut obs = env.reset(seed);
@@ -717,8 +716,7 @@ mod tests {
     fn fresh_episode(t: &GaitTask, params: &[f64], seed: u64) -> GaitEpisode {
         let mut controller = t.controller(params).unwrap();
         let mut env = t.env();
-        env.set_initial_joints(controller.targets(0.0));
-        controller.reset();
+        env.set_initial_joints(controller.starting_posture());
         let mut obs = env.reset(seed);
         loop {
             let step = env.step(&controller.act(&obs));

@@ -390,6 +390,16 @@ impl GaitController {
         self.hips[l] + self.frame.to_base(body)
     }
 
+    /// The joint targets at t = 0: the posture an episode starts standing in
+    /// ([`QuadrupedEnv::set_initial_joints`](kestrel_sim::quadruped::QuadrupedEnv::set_initial_joints)).
+    /// Leaves the controller reset, ready for the episode.
+    pub fn starting_posture(&mut self) -> [Real; 12] {
+        self.reset();
+        let posture = self.targets(0.0);
+        self.reset();
+        posture
+    }
+
     /// Joint targets at time `t` (leg-major, [`kestrel_sim::urdf::LegPosition::ALL`] order).
     pub fn targets(&mut self, t: Real) -> [Real; 12] {
         let mut out = [0.0; 12];

@@ -11,8 +11,7 @@ fn aibo() -> String {
 fn walk(env: &mut QuadrupedEnv, locus: GaitLocus, seed: u64) -> (EpisodeMetrics, f32) {
     let legs = env.robot().legs.clone();
     let mut gait = GaitController::new(&legs, locus).unwrap();
-    env.set_initial_joints(gait.targets(0.0));
-    gait.reset();
+    env.set_initial_joints(gait.starting_posture());
     let m = run_episode(env, seed, |obs| gait.act(obs));
     (m, gait.worst_ik_error_m())
 }

@@ -24,8 +24,7 @@ fn walk(
     let legs = env.robot().legs.clone();
     let locus = locus.unwrap_or_else(|| GaitLocus::default_for(&legs));
     let mut gait = GaitController::new(&legs, locus).unwrap();
-    env.set_initial_joints(gait.targets(0.0));
-    gait.reset();
+    env.set_initial_joints(gait.starting_posture());
     let m = run_episode(&mut env, seed, |obs| gait.act(obs));
     assert!(
         gait.worst_ik_error_m() < 0.002,

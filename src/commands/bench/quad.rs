@@ -31,8 +31,7 @@ impl Walker {
         let mut env = QuadrupedEnv::new(robot, config.clone())?;
         let legs = env.robot().legs.clone();
         let mut gait = GaitController::new(&legs, GaitLocus::default_for(&legs))?;
-        env.set_initial_joints(gait.targets(0.0));
-        gait.reset();
+        env.set_initial_joints(gait.starting_posture());
         Ok(Self { env, gait })
     }
 
@@ -50,8 +49,7 @@ impl Walker {
 
     /// One episode holding the gait's first posture: standing, feet on the ground.
     pub fn stand(&mut self, seed: u64) -> EpisodeMetrics {
-        self.gait.reset();
-        let posture = self.gait.targets(0.0);
+        let posture = self.gait.starting_posture();
         run_episode(&mut self.env, seed, |_| posture)
     }
 }
