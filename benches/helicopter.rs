@@ -6,11 +6,11 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use kestrel::optim::{Evaluator, Objective};
-use kestrel::policies::{HoverController, HoverControllerConfig, Policy, WEAK_BASELINE};
-use kestrel::sim::Env;
-use kestrel::sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig, Integrator};
-use kestrel::tasks::hover::HoverTask;
+use kestrel_optim::{Evaluator, LocalEvaluator, Objective};
+use kestrel_policies::{HoverController, HoverControllerConfig, WEAK_BASELINE};
+use kestrel_sim::Env;
+use kestrel_sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig, Integrator};
+use kestrel_tasks::hover::HoverObjective;
 
 /// Rollouts per batch: several per thread, so a batch ends with little idle time.
 const BATCH: u64 = 32;
@@ -23,8 +23,8 @@ fn env(integrator: Integrator) -> HoverEnv {
     HoverEnv::new(&HelicopterBody::bundled(), config).unwrap()
 }
 
-fn task() -> HoverTask {
-    HoverTask::new(
+fn task() -> HoverObjective {
+    HoverObjective::new(
         HelicopterBody::bundled(),
         HoverEnvConfig::default(),
         HoverControllerConfig::default(),
@@ -49,7 +49,7 @@ fn step(c: &mut Criterion) {
         let mut obs = env.reset(seed);
         group.bench_function(name, |b| {
             b.iter(|| {
-                let step = env.step(&controller.act(&obs));
+                let step = env.step(&controller.action(&obs));
                 obs = if step.terminated || step.truncated {
                     seed += 1;
                     env.reset(seed)
@@ -87,7 +87,7 @@ fn batch(c: &mut Criterion) {
     group.throughput(Throughput::Elements(BATCH));
     group.sample_size(20);
     for threads in [1, all] {
-        let evaluator = Evaluator::new(threads).unwrap();
+        let evaluator = LocalEvaluator::new(threads).unwrap();
         group.bench_function(format!("{threads}t"), |b| {
             b.iter_batched(
                 || seeds.clone(),

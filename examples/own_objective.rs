@@ -45,7 +45,7 @@ fn main() -> Result<(), OptimError> {
     };
     let space = ParamSpace::new(vec![5.0, 1.0])?.with_bounds(vec![0.0, 0.0], vec![100.0, 20.0])?;
     let mut search = Search::new(config, space, vec![1.0, 0.1])?;
-    let evaluator = Evaluator::new(2)?;
+    let evaluator = LocalEvaluator::new(2)?;
     search.run(&evaluator, &MassSpring, |record, state| {
         if record.iteration % 10 == 9 {
             println!(

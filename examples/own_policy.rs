@@ -7,10 +7,10 @@
 //!     cargo run --release --example own_policy
 
 use kestrel::policies::{HoverController, Policy};
-use kestrel::sim::Env;
 use kestrel::sim::helicopter::{
     FlightStatus, HelicopterBody, HoverAction, HoverEnv, HoverEnvConfig, HoverObservation,
 };
+use kestrel::sim::run_episode;
 
 /// Position errors ask for a tilt; tilt and rate errors drive the cyclic controls.
 struct Cascade {
@@ -18,11 +18,8 @@ struct Cascade {
     tilt_per_m_s: f64,
 }
 
-impl Policy for Cascade {
-    type Observation = HoverObservation;
-    type Action = HoverAction;
-
-    fn act(&self, o: &HoverObservation) -> HoverAction {
+impl Policy<HoverObservation, HoverAction> for Cascade {
+    fn act(&mut self, o: &HoverObservation) -> HoverAction {
         let [u, v, w] = o.body_velocity;
         let [ex, ey, ez] = o.body_position_error;
         let [p, q, r] = o.body_rate;
@@ -38,22 +35,18 @@ impl Policy for Cascade {
     }
 }
 
-fn mean_return<P>(env: &mut HoverEnv, policy: &P, seeds: std::ops::Range<u64>) -> (f64, usize)
-where
-    P: Policy<Observation = HoverObservation, Action = HoverAction>,
-{
+/// Mean return and crashes of `policy` over `seeds`, each episode through kestrel's one
+/// episode loop.
+fn mean_return(
+    env: &mut HoverEnv,
+    policy: &mut impl Policy<HoverObservation, HoverAction>,
+    seeds: std::ops::Range<u64>,
+) -> (f64, usize) {
     let (mut total, mut crashes, n) = (0.0, 0, seeds.end - seeds.start);
     for seed in seeds {
-        let mut obs = env.reset(seed);
-        loop {
-            let step = env.step(&policy.act(&obs));
-            total += step.reward;
-            obs = step.observation;
-            if step.terminated || step.truncated {
-                break;
-            }
-        }
-        crashes += usize::from(env.status() != FlightStatus::Flying);
+        let episode = run_episode(env, seed, policy, &mut ());
+        total += episode.episode_return;
+        crashes += usize::from(episode.outcome.status != FlightStatus::Flying);
     }
     (total / n as f64, crashes)
 }
@@ -61,12 +54,13 @@ where
 fn main() {
     let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default())
         .expect("the default config is valid");
-    let cascade = Cascade {
+    let mut cascade = Cascade {
         tilt_per_metre: 0.03,
         tilt_per_m_s: 0.06,
     };
-    let (ours, our_crashes) = mean_return(&mut env, &cascade, 0..10);
-    let (baseline, base_crashes) = mean_return(&mut env, &HoverController::weak_baseline(), 0..10);
+    let (ours, our_crashes) = mean_return(&mut env, &mut cascade, 0..10);
+    let mut baseline = HoverController::weak_baseline();
+    let (baseline, base_crashes) = mean_return(&mut env, &mut baseline, 0..10);
     println!("10 gusty 60 s episodes, mean return (closer to 0 is better):");
     println!("  cascade:       {ours:9.2}  crashes {our_crashes}");
     println!("  weak baseline: {baseline:9.2}  crashes {base_crashes}");

@@ -181,7 +181,7 @@ fn main() -> Result<(), OptimError> {
     };
     let initial = 0.0;
     let mut search = Search::new(config, ParamSpace::unit(1), vec![initial])?;
-    let eval = Evaluator::new(2)?;
+    let eval = LocalEvaluator::new(2)?;
     search.run(&eval, &Envelopes, |record, state| {
         if record.iteration % 40 == 39 {
             println!(

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::config::Override;
+use kestrel_config::Override;
 
 /// Policy search on rigid-body robot simulation.
 #[derive(Debug, Parser)]

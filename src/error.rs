@@ -32,6 +32,24 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
+impl From<kestrel_config::KeyError> for InputError {
+    fn from(e: kestrel_config::KeyError) -> Self {
+        Self::new(e.to_string())
+    }
+}
+
+impl From<kestrel_config::ConfigError> for InputError {
+    fn from(e: kestrel_config::ConfigError) -> Self {
+        Self::new(e.to_string())
+    }
+}
+
+impl From<kestrel_tasks::TaskError> for InputError {
+    fn from(e: kestrel_tasks::TaskError) -> Self {
+        Self::new(e.to_string())
+    }
+}
+
 /// A termination signal the run stopped for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Signal {
@@ -109,7 +127,11 @@ pub mod exit {
 
 /// The exit code for an error a command returned.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    if e.downcast_ref::<InputError>().is_some() {
+    let input = e.downcast_ref::<InputError>().is_some()
+        || e.downcast_ref::<kestrel_config::ConfigError>().is_some()
+        || e.downcast_ref::<kestrel_config::KeyError>().is_some()
+        || e.downcast_ref::<kestrel_tasks::TaskError>().is_some();
+    if input {
         exit::INPUT
     } else if let Some(i) = e.downcast_ref::<Interrupted>() {
         i.signal.exit_code()

@@ -1,27 +1,30 @@
-//! kestrel: policy search on rigid-body robot simulation.
+//! kestrel: policy search on rigid-body robot simulation, on the command line.
 //!
-//! The command-line tool's library: config loading, the tasks (each an optim
-//! [`Objective`](kestrel_optim::Objective) over a rapier simulation), and run directories.
-//! The three crates it builds on are re-exported:
+//! This package is the `kestrel` command: arguments, config files and `--set`, run
+//! directories, checkpoints, progress, plots, the replay page and bench. What it runs lives
+//! in the library crates, re-exported here:
 //!
-//! - [`sim`] (kestrel-sim): rapier worlds, URDF loading, the helicopter, the Env trait;
+//! - [`config`] (kestrel-config): the key-error type and config files with overrides;
+//! - [`sim`] (kestrel-sim): rapier worlds, URDF loading, the helicopter, the quadruped, the
+//!   Env protocol and its episode loop;
 //! - [`policies`] (kestrel-policies): the hover controller and the gait locus;
-//! - [`optim`] (kestrel-optim): estimators, seeding, batched parallel rollouts, the search.
+//! - [`optim`] (kestrel-optim): estimators, seeding, evaluators, the search;
+//! - [`tasks`] (kestrel-tasks): the hover and gait tasks.
 
 #![warn(missing_docs)]
 
+pub use kestrel_config as config;
 pub use kestrel_optim as optim;
 pub use kestrel_policies as policies;
 pub use kestrel_sim as sim;
+pub use kestrel_tasks as tasks;
 
 pub mod checkpoint;
 pub mod cli;
 pub mod commands;
-pub mod config;
 pub mod error;
 pub mod interrupt;
 pub mod plots;
 pub mod progress;
 pub mod replay;
 pub mod run_dir;
-pub mod tasks;

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use kestrel::cli::{Cli, Command};
 use kestrel::commands;
-use kestrel::error::{InputError, exit, exit_code};
+use kestrel::error::{exit, exit_code};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -24,9 +24,7 @@ fn main() -> ExitCode {
         Err(e) => {
             // Input errors and interruptions carry a complete message; anything else gets
             // its chain of causes.
-            if e.downcast_ref::<InputError>().is_some()
-                || e.downcast_ref::<kestrel::error::Interrupted>().is_some()
-            {
+            if exit_code(&e) != exit::FAILURE {
                 eprintln!("error: {e}");
             } else {
                 eprintln!("error: {e:#}");

@@ -1,10 +1,25 @@
 //! SVG plots of a run (plotters' SVG backend: text, no fonts needed).
 
+use std::fmt::Display;
+
+use kestrel_optim::IterationRecord;
+use kestrel_sim::quadruped::LEGS;
+use kestrel_tasks::gait::GaitSample;
+use kestrel_tasks::hover::HoverTrajectoryRow;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::tasks::gait::GaitSample;
-use kestrel_sim::quadruped::LEGS;
+/// A plot could not be drawn (plotters' message).
+#[derive(Debug, thiserror::Error)]
+#[error("cannot draw the plot: {0}")]
+pub struct PlotError(String);
+
+impl PlotError {
+    /// plotters' error `e`.
+    pub(crate) fn of(e: impl Display) -> Self {
+        Self(e.to_string())
+    }
+}
 
 /// One line of a panel: a label and its (x, y) points.
 pub struct Series<'a> {
@@ -83,25 +98,25 @@ fn draw_chart(
     y: (f64, f64),
     lines: &[Series],
     dots: &[Series],
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut chart = ChartBuilder::on(area)
         .margin(MARGIN)
         .x_label_area_size(X_LABELS)
         .y_label_area_size(Y_LABELS)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(|e| e.to_string())?;
+        .map_err(PlotError::of)?;
     chart
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
         .draw()
-        .map_err(|e| e.to_string())?;
+        .map_err(PlotError::of)?;
     let mut colors = COLORS.iter().cycle();
     for series in lines {
         let color = colors.next().unwrap_or(&BLACK);
         chart
             .draw_series(LineSeries::new(series.points.iter().copied(), color))
-            .map_err(|e| e.to_string())?
+            .map_err(PlotError::of)?
             .label(series.label)
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], color));
     }
@@ -114,7 +129,7 @@ fn draw_chart(
                     .iter()
                     .map(|&p| Circle::new(p, 2, color.mix(0.6).filled())),
             )
-            .map_err(|e| e.to_string())?
+            .map_err(PlotError::of)?
             .label(series.label)
             .legend(move |(x, y)| Circle::new((x + 9, y), 3, color.filled()));
     }
@@ -124,19 +139,19 @@ fn draw_chart(
         .border_style(BLACK)
         .position(SeriesLabelPosition::UpperRight)
         .draw()
-        .map_err(|e| e.to_string())
+        .map_err(PlotError::of)
 }
 
 /// Panels stacked vertically over a shared x axis, as an SVG document.
-pub fn stacked_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String, String> {
+pub fn stacked_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let height = 60 + 230 * panels.len() as u32;
         let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(PlotError::of)?;
         let root = root
             .titled(title, ("sans-serif", 22))
-            .map_err(|e| e.to_string())?;
+            .map_err(PlotError::of)?;
         let areas = root.split_evenly((panels.len(), 1));
         let x_range = range(
             panels
@@ -161,16 +176,14 @@ pub fn stacked_svg(title: &str, x_desc: &str, panels: &[Panel]) -> Result<String
                 &[],
             )?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(PlotError::of)?;
     }
     Ok(svg)
 }
 
 /// The hover evaluation episode: position error, attitude and the four controls over time.
-pub fn hover_flight_svg(
-    rows: &[crate::tasks::hover::HoverTrajectoryRow],
-) -> Result<String, String> {
-    let line = |label, f: &dyn Fn(&crate::tasks::hover::HoverTrajectoryRow) -> f64| Series {
+pub fn hover_flight_svg(rows: &[HoverTrajectoryRow]) -> Result<String, PlotError> {
+    let line = |label, f: &dyn Fn(&HoverTrajectoryRow) -> f64| Series {
         label,
         points: rows.iter().map(|r| (r.time_s, f(r))).collect(),
     };
@@ -212,135 +225,215 @@ pub fn hover_flight_svg(
 /// each foot's locus in the body frame (side view, forward against up), dotted where the
 /// foot bears load. The path and the loci are drawn at equal scale on both axes, so their
 /// shapes are true; the four loci share one scale.
-pub fn gait_svg(samples: &[GaitSample]) -> Result<String, String> {
-    let err = |e: DrawingAreaErrorKind<_>| e.to_string();
-    let caption = ("sans-serif", 16);
+pub fn gait_svg(samples: &[GaitSample]) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 1150)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+        root.fill(&WHITE).map_err(PlotError::of)?;
         let root = root
             .titled(
                 "kestrel gait: held-out episode of the tuned gait",
                 ("sans-serif", 22),
             )
-            .map_err(err)?;
+            .map_err(PlotError::of)?;
         let (path_area, rest) = root.split_vertically(300);
         let (speed_area, feet_area) = rest.split_vertically(250);
+        torso_path(&path_area, samples)?;
+        torso_speed(&speed_area, samples)?;
+        foot_loci(&feet_area, samples)?;
+        root.present().map_err(PlotError::of)?;
+    }
+    Ok(svg)
+}
 
-        let path_area = path_area
-            .titled("torso path, top view (equal scale)", caption)
-            .map_err(err)?;
-        let path: Vec<(f64, f64)> = samples
-            .iter()
-            .map(|s| (f64::from(s.position_m[0]), f64::from(s.position_m[1])))
-            .collect();
-        let (x, y) = (
-            range(path.iter().map(|p| p.0)),
-            range(path.iter().map(|p| p.1)),
-        );
-        let px = plot_pixels(&path_area);
-        let mpp = metres_per_pixel(x, y, px);
+const CAPTION: (&str, u32) = ("sans-serif", 16);
+
+/// The torso's path seen from above, at equal scale.
+fn torso_path(area: &Area, samples: &[GaitSample]) -> Result<(), PlotError> {
+    let area = area
+        .titled("torso path, top view (equal scale)", CAPTION)
+        .map_err(PlotError::of)?;
+    let path: Points = samples
+        .iter()
+        .map(|s| (f64::from(s.position_m[0]), f64::from(s.position_m[1])))
+        .collect();
+    let (x, y) = (
+        range(path.iter().map(|p| p.0)),
+        range(path.iter().map(|p| p.1)),
+    );
+    let px = plot_pixels(&area);
+    let mpp = metres_per_pixel(x, y, px);
+    draw_chart(
+        &area,
+        "x, world (m)",
+        "y, world (m)",
+        widen(x, px.0, mpp),
+        widen(y, px.1, mpp),
+        &[Series {
+            label: "torso (hip centre)",
+            points: path,
+        }],
+        &[],
+    )
+}
+
+/// The torso's speed along the walking direction: instantaneous and distance / time.
+fn torso_speed(area: &Area, samples: &[GaitSample]) -> Result<(), PlotError> {
+    let area = area
+        .titled("torso speed along the walking direction", CAPTION)
+        .map_err(PlotError::of)?;
+    let velocity: Points = samples
+        .iter()
+        .map(|s| (f64::from(s.time_s), f64::from(s.forward_speed_m_s)))
+        .collect();
+    // From the first step on: at t = 0 distance / time is 0 / 0.
+    let mean: Points = samples
+        .iter()
+        .filter(|s| s.time_s > 0.0)
+        .map(|s| (f64::from(s.time_s), f64::from(s.distance_m / s.time_s)))
+        .collect();
+    let x = range(velocity.iter().map(|p| p.0));
+    let y = range(velocity.iter().chain(&mean).map(|p| p.1));
+    draw_chart(
+        &area,
+        "time (s)",
+        "speed (m/s)",
+        x,
+        y,
+        &[
+            Series {
+                label: "velocity",
+                points: velocity,
+            },
+            Series {
+                label: "mean speed (distance / time)",
+                points: mean,
+            },
+        ],
+        &[],
+    )
+}
+
+/// Each foot's locus in the body frame (forward against up), dotted where it bears load;
+/// the four at one equal scale.
+fn foot_loci(area: &Area, samples: &[GaitSample]) -> Result<(), PlotError> {
+    let area = area
+        .titled(
+            "foot loci in the body frame, from the joint angles (equal scale)",
+            CAPTION,
+        )
+        .map_err(PlotError::of)?;
+    let cells = area.split_evenly((2, 2));
+    let loci: Vec<(Points, Points)> = (0..4)
+        .map(|l| {
+            let point = |s: &GaitSample| (f64::from(s.feet_m[l][0]), f64::from(s.feet_m[l][2]));
+            let loaded = samples.iter().filter(|s| s.contacts[l]).map(point);
+            (samples.iter().map(point).collect(), loaded.collect())
+        })
+        .collect();
+    let ranges: Vec<_> = loci
+        .iter()
+        .map(|(line, _)| {
+            (
+                range(line.iter().map(|p| p.0)),
+                range(line.iter().map(|p| p.1)),
+            )
+        })
+        .collect();
+    let px = cells.first().map_or((1, 1), plot_pixels);
+    let mpp = ranges
+        .iter()
+        .map(|&(x, y)| metres_per_pixel(x, y, px))
+        .fold(0.0, f64::max);
+    for (l, (cell, (line, loaded))) in cells.iter().zip(loci).enumerate() {
+        let (x, y) = ranges[l];
         draw_chart(
-            &path_area,
-            "x, world (m)",
-            "y, world (m)",
+            cell,
+            "forward (m)",
+            "up (m)",
             widen(x, px.0, mpp),
             widen(y, px.1, mpp),
             &[Series {
-                label: "torso (hip centre)",
-                points: path,
+                label: LEGS[l].name(),
+                points: line,
             }],
-            &[],
+            &[Series {
+                label: "bearing load",
+                points: loaded,
+            }],
         )?;
+    }
+    Ok(())
+}
 
-        let speed_area = speed_area
-            .titled("torso speed along the walking direction", caption)
-            .map_err(err)?;
-        let velocity: Vec<(f64, f64)> = samples
+/// The learning curve: mean return against rollouts, with the held-out scores of the
+/// initial and final parameters.
+pub fn curve_svg(
+    title: &str,
+    records: &[IterationRecord],
+    held_out: [(u64, f64); 2],
+) -> Result<String, PlotError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
+        root.fill(&WHITE).map_err(PlotError::of)?;
+        let points: Vec<(f64, f64)> = records
             .iter()
-            .map(|s| (f64::from(s.time_s), f64::from(s.forward_speed_m_s)))
+            .map(|r| (r.rollouts as f64, r.objective))
             .collect();
-        // From the first step on: at t = 0 distance / time is 0 / 0.
-        let mean: Vec<(f64, f64)> = samples
+        let all_y = points
             .iter()
-            .filter(|s| s.time_s > 0.0)
-            .map(|s| (f64::from(s.time_s), f64::from(s.distance_m / s.time_s)))
-            .collect();
-        let x = range(velocity.iter().map(|p| p.0));
-        let y = range(velocity.iter().chain(&mean).map(|p| p.1));
-        draw_chart(
-            &speed_area,
-            "time (s)",
-            "speed (m/s)",
-            x,
-            y,
-            &[
-                Series {
-                    label: "velocity",
-                    points: velocity,
-                },
-                Series {
-                    label: "mean speed (distance / time)",
-                    points: mean,
-                },
-            ],
-            &[],
-        )?;
-
-        let feet_area = feet_area
-            .titled(
-                "foot loci in the body frame, from the joint angles (equal scale)",
-                caption,
+            .map(|p| p.1)
+            .chain(held_out.iter().map(|h| h.1));
+        let (lo, hi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+            (lo.min(y), hi.max(y))
+        });
+        let (lo, hi) = if lo.is_finite() && hi > lo {
+            let pad = 0.05 * (hi - lo);
+            (lo - pad, hi + pad)
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        let x_max = points
+            .iter()
+            .map(|p| p.0)
+            .chain(held_out.iter().map(|h| h.0 as f64))
+            .fold(1.0, f64::max);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..x_max * 1.02, lo..hi)
+            .map_err(PlotError::of)?;
+        chart
+            .configure_mesh()
+            .x_desc("rollouts")
+            .y_desc("mean episode return")
+            .draw()
+            .map_err(PlotError::of)?;
+        chart
+            .draw_series(LineSeries::new(points, &BLUE))
+            .map_err(PlotError::of)?
+            .label("search scenarios")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE));
+        chart
+            .draw_series(
+                held_out
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x as f64, y), 5, RED.filled())),
             )
-            .map_err(err)?;
-        let cells = feet_area.split_evenly((2, 2));
-        let loci: Vec<(Points, Points)> = (0..4)
-            .map(|l| {
-                let point = |s: &GaitSample| (f64::from(s.feet_m[l][0]), f64::from(s.feet_m[l][2]));
-                (
-                    samples.iter().map(point).collect(),
-                    samples
-                        .iter()
-                        .filter(|s| s.contacts[l])
-                        .map(point)
-                        .collect(),
-                )
-            })
-            .collect();
-        let ranges: Vec<_> = loci
-            .iter()
-            .map(|(line, _)| {
-                (
-                    range(line.iter().map(|p| p.0)),
-                    range(line.iter().map(|p| p.1)),
-                )
-            })
-            .collect();
-        let px = cells.first().map_or((1, 1), plot_pixels);
-        let mpp = ranges
-            .iter()
-            .map(|&(x, y)| metres_per_pixel(x, y, px))
-            .fold(0.0, f64::max);
-        for (l, (cell, (line, loaded))) in cells.iter().zip(loci).enumerate() {
-            let (x, y) = ranges[l];
-            draw_chart(
-                cell,
-                "forward (m)",
-                "up (m)",
-                widen(x, px.0, mpp),
-                widen(y, px.1, mpp),
-                &[Series {
-                    label: LEGS[l].name(),
-                    points: line,
-                }],
-                &[Series {
-                    label: "bearing load",
-                    points: loaded,
-                }],
-            )?;
-        }
-        root.present().map_err(err)?;
+            .map_err(PlotError::of)?
+            .label("held-out evaluation (initial, final)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(PlotError::of)?;
+        root.present().map_err(PlotError::of)?;
     }
     Ok(svg)
 }

@@ -12,6 +12,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use kestrel_optim::IterationRecord;
+use kestrel_tasks::NamedParams;
 use serde::Serialize;
 
 use crate::error::InputError;
@@ -192,22 +193,30 @@ pub fn rows_csv<T: Serialize>(rows: &[T]) -> std::io::Result<Vec<u8>> {
         .map_err(|e| std::io::Error::other(e.to_string()))
 }
 
+/// A parameter that cannot be written to params.toml.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("parameter `{name}` is {value}, not a finite number; params.toml is not written")]
+pub struct NonFiniteParam {
+    /// The parameter.
+    pub name: &'static str,
+    /// Its value.
+    pub value: f64,
+}
+
 /// params.toml's text: the task and its named parameters.
 ///
 /// A non-finite parameter is refused (the error names it): such a file could not be read
 /// back by `kestrel eval`, and a search that produced one has failed.
-pub fn params_toml(task: &str, names_values: &[(&str, f64)]) -> Result<String, String> {
-    if let Some((name, value)) = names_values.iter().find(|(_, v)| !v.is_finite()) {
-        return Err(format!(
-            "parameter `{name}` is {value}, not a finite number; params.toml is not written"
-        ));
+pub fn params_toml(task: &str, params: NamedParams) -> Result<String, NonFiniteParam> {
+    if let Some((name, value)) = params.pairs().find(|(_, v)| !v.is_finite()) {
+        return Err(NonFiniteParam { name, value });
     }
     let mut out = format!(
         "# kestrel {task} parameters, loadable with\n\
          #   kestrel eval --config CONFIG --params THIS_FILE\n\
          task = \"{task}\"\n\n[params]\n"
     );
-    for (name, value) in names_values {
+    for (name, value) in params.pairs() {
         // Rust prints the shortest decimal that reads back as the same f64, so the file
         // round-trips exactly and is byte-identical for identical parameters.
         // Very large or small values in exponent form: TOML's plain form of 1e300 has 300
@@ -216,7 +225,7 @@ pub fn params_toml(task: &str, names_values: &[(&str, f64)]) -> Result<String, S
         let text = if magnitude >= 1e16 || (magnitude != 0.0 && magnitude < 1e-5) {
             format!("{value:e}")
         } else {
-            toml::Value::Float(*value).to_string()
+            toml::Value::Float(value).to_string()
         };
         out.push_str(&format!("{name} = {text}\n"));
     }
@@ -268,79 +277,6 @@ pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, 
         .collect()
 }
 
-/// The learning curve: mean return against rollouts, with the held-out scores of the
-/// initial and final parameters.
-pub fn curve_svg(
-    title: &str,
-    records: &[IterationRecord],
-    held_out: [(u64, f64); 2],
-) -> Result<String, String> {
-    use plotters::prelude::*;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let points: Vec<(f64, f64)> = records
-            .iter()
-            .map(|r| (r.rollouts as f64, r.objective))
-            .collect();
-        let all_y = points
-            .iter()
-            .map(|p| p.1)
-            .chain(held_out.iter().map(|h| h.1));
-        let (lo, hi) = all_y.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
-            (lo.min(y), hi.max(y))
-        });
-        let (lo, hi) = if lo.is_finite() && hi > lo {
-            let pad = 0.05 * (hi - lo);
-            (lo - pad, hi + pad)
-        } else {
-            (lo - 1.0, lo + 1.0)
-        };
-        let x_max = points
-            .iter()
-            .map(|p| p.0)
-            .chain(held_out.iter().map(|h| h.0 as f64))
-            .fold(1.0, f64::max);
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..x_max * 1.02, lo..hi)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("rollouts")
-            .y_desc("mean episode return")
-            .draw()
-            .map_err(|e| e.to_string())?;
-        chart
-            .draw_series(LineSeries::new(points, &BLUE))
-            .map_err(|e| e.to_string())?
-            .label("search scenarios")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE));
-        chart
-            .draw_series(
-                held_out
-                    .iter()
-                    .map(|&(x, y)| Circle::new((x as f64, y), 5, RED.filled())),
-            )
-            .map_err(|e| e.to_string())?
-            .label("held-out evaluation (initial, final)")
-            .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    Ok(svg)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -350,15 +286,22 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("kestrel-params-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("params.toml");
-        let values = [("a", 0.1 + 0.2), ("b", -1e-17), ("c", 3.0), ("d", 1e300)];
-        write_atomic(&path, params_toml("hover", &values).unwrap().as_bytes()).unwrap();
+        let params = NamedParams {
+            names: &["a", "b", "c", "d"],
+            values: &[0.1 + 0.2, -1e-17, 3.0, 1e300],
+        };
+        write_atomic(&path, params_toml("hover", params).unwrap().as_bytes()).unwrap();
         let back = read_params(&path, "hover", &["a", "b", "c", "d"]).unwrap();
         assert_eq!(back, vec![0.1 + 0.2, -1e-17, 3.0, 1e300]);
         let err = read_params(&path, "gait", &["a", "b", "c", "d"]).unwrap_err();
         assert!(err.message().contains("task"), "{err}");
         let err = read_params(&path, "hover", &["a", "b", "c"]).unwrap_err();
         assert!(err.message().contains("params.d"), "{err}");
-        assert!(params_toml("hover", &[("a", f64::NAN)]).is_err());
+        let nan = NamedParams {
+            names: &["a"],
+            values: &[f64::NAN],
+        };
+        assert!(params_toml("hover", nan).is_err());
         std::fs::remove_dir_all(dir).unwrap();
     }
 

@@ -7,10 +7,10 @@ use common::{kestrel, scratch, stderr, summary};
 
 use std::path::Path;
 
-use kestrel::config::load;
+use kestrel::config::file::load;
 use kestrel::optim::linalg::cosine;
 use kestrel::optim::prelude::*;
-use kestrel::tasks::hover::{HoverRunConfig, HoverTask};
+use kestrel::tasks::{HoverConfig, HoverTask, Task};
 use kestrel_policies::WEAK_BASELINE;
 
 const METHODS: [&str; 6] = [
@@ -30,13 +30,13 @@ fn root() -> &'static Path {
 fn every_estimator_config_loads_validates_and_names_its_method() {
     for name in METHODS {
         let path = root().join(format!("configs/hover-{name}.toml"));
-        let config: HoverRunConfig =
-            load(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let (config, _) =
+            load::<HoverConfig>(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert_eq!(config.search.method.name(), name, "{}", path.display());
-        config.task_instance().expect("the task builds");
+        HoverTask::new(config.clone()).expect("the task builds");
         // Every variant keeps the default config's environment: the estimators are compared
         // on the same helicopter.
-        let default: HoverRunConfig = load(&root().join("configs/hover.toml"), &[]).unwrap();
+        let (default, _) = load::<HoverConfig>(&root().join("configs/hover.toml"), &[]).unwrap();
         assert_eq!(config.env, default.env, "{name}");
         assert_eq!(config.eval, default.eval, "{name}");
     }
@@ -45,20 +45,14 @@ fn every_estimator_config_loads_validates_and_names_its_method() {
 /// A 10 s hover episode: short enough for many explorations, long enough for the gains to
 /// matter.
 fn short_task() -> HoverTask {
-    let config: HoverRunConfig = toml::from_str(
-        r#"
-        task = "hover"
-        [env]
-        episode_steps = 100
-        "#,
-    )
-    .unwrap();
-    config.task_instance().unwrap()
+    let mut config = HoverConfig::default();
+    config.env.episode_steps = 100;
+    HoverTask::new(config).unwrap()
 }
 
 fn estimate(method: Method, episodes: usize, perturbations: usize, iteration: u64) -> Vec<f64> {
     let task = short_task();
-    let space = ParamSpace::new(HoverTask::scale()).unwrap();
+    let space = task.space().clone();
     let settings = EstimatorSettings {
         method,
         seeding: Seeding::Fixed,
@@ -67,11 +61,11 @@ fn estimate(method: Method, episodes: usize, perturbations: usize, iteration: u6
         perturbations,
         sigma: 0.01,
     };
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     let est = Estimator::new(settings)
         .estimate(
             &eval,
-            &task,
+            task.objective(),
             &space,
             &WEAK_BASELINE,
             &SeedStreams::new(9),

@@ -1,6 +1,6 @@
 //! The rapier helicopter against an independent integration of the published equations.
 
-use kestrel::policies::{HoverController, Policy};
+use kestrel::policies::HoverController;
 use kestrel::sim::Env;
 use kestrel::sim::helicopter::{
     FlightState, HelicopterBody, HoverEnv, HoverEnvConfig, Integrator, XCellModel,
@@ -22,7 +22,7 @@ fn reference_positions(config: &HoverEnvConfig, steps: usize) -> Vec<Vector3<f64
     let gravity = Vector3::new(0.0, 0.0, model.gravity);
     let mut out = Vec::with_capacity(steps);
     for _ in 0..steps {
-        let action = controller.act(&s.observe());
+        let action = controller.action(&s.observe());
         for _ in 0..config.substeps {
             let body_vel = s.attitude.inverse() * s.velocity;
             let (lin, ang) = model.accelerations(
@@ -48,7 +48,7 @@ fn rapier_positions(config: &HoverEnvConfig, steps: usize) -> Vec<Vector3<f64>> 
     let mut obs = env.reset(0);
     (0..steps)
         .map(|_| {
-            let step = env.step(&controller.act(&obs));
+            let step = env.step(&controller.action(&obs));
             assert!(!step.terminated);
             obs = step.observation;
             env.state().position_error
@@ -99,7 +99,7 @@ fn direct_integration_tracks_the_full_pipeline_in_gusts() {
         let mut total = 0.0;
         let mut positions = Vec::new();
         for _ in 0..600 {
-            let step = env.step(&controller.act(&obs));
+            let step = env.step(&controller.action(&obs));
             total += step.reward;
             obs = step.observation;
             positions.push(env.state().position_error);

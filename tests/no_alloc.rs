@@ -14,10 +14,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use kestrel::optim::Objective;
-use kestrel::policies::{HoverController, HoverControllerConfig, Policy, WEAK_BASELINE};
+use kestrel::policies::{HoverController, HoverControllerConfig, WEAK_BASELINE};
 use kestrel::sim::Env;
 use kestrel::sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig};
-use kestrel::tasks::hover::HoverTask;
+use kestrel::tasks::hover::HoverObjective;
 
 struct Counting;
 
@@ -125,17 +125,8 @@ fn allocations_in(f: impl FnOnce()) -> u64 {
 }
 
 fn fly(env: &mut HoverEnv, seed: u64) -> f64 {
-    let controller = HoverController::weak_baseline();
-    let mut obs = env.reset(seed);
-    let mut total = 0.0;
-    loop {
-        let step = env.step(&controller.act(&obs));
-        total += step.reward;
-        obs = step.observation;
-        if step.terminated || step.truncated {
-            return total;
-        }
-    }
+    let mut controller = HoverController::weak_baseline();
+    kestrel::sim::run_episode(env, seed, &mut controller, &mut ()).episode_return
 }
 
 #[test]
@@ -165,7 +156,7 @@ fn resetting_and_stepping_a_warm_hover_env_allocates_nothing() {
 
 #[test]
 fn a_warm_pooled_hover_rollout_allocates_nothing() {
-    let task = HoverTask::new(
+    let task = HoverObjective::new(
         HelicopterBody::bundled(),
         HoverEnvConfig::default(),
         HoverControllerConfig::default(),
@@ -213,7 +204,7 @@ fn the_attribution_blames_the_right_crate() {
 
 #[test]
 fn stepping_a_warm_quadruped_allocates_nothing_in_kestrel() {
-    use kestrel::policies::{GaitController, GaitLocus};
+    use kestrel::policies::{GaitController, GaitLocus, Policy};
     use kestrel::sim::quadruped::{QuadrupedConfig, QuadrupedEnv};
     let aibo = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
     let mut env = QuadrupedEnv::from_urdf(aibo, QuadrupedConfig::default()).unwrap();

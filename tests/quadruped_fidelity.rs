@@ -9,11 +9,12 @@
 
 use std::path::Path;
 
-use kestrel::tasks::gait::GaitRunConfig;
+use kestrel::config::file::load;
+use kestrel::tasks::GaitConfig;
 use kestrel_policies::{GaitController, GaitLocus};
-use kestrel_sim::Env;
-use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv};
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedObservation};
 use kestrel_sim::terrain::TerrainConfig;
+use kestrel_sim::{Observer, Step, run_episode};
 
 const TOLERANCE: f32 = 0.05;
 
@@ -27,7 +28,7 @@ const LEARNED_GAIT: [f32; 12] = [
 /// The env section users run: configs/gait.toml's, on one fixed scenario.
 fn shipped(episode_s: f32, terrain: TerrainConfig) -> QuadrupedConfig {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/gait.toml");
-    let config: GaitRunConfig = kestrel::config::load(&path, &[]).expect("configs/gait.toml");
+    let (config, _) = load::<GaitConfig>(&path, &[]).expect("configs/gait.toml");
     QuadrupedConfig {
         episode_s,
         terrain,
@@ -52,6 +53,15 @@ struct Outcome {
     final_height_m: f32,
 }
 
+/// The torso height after the last step.
+struct FinalHeight(f32);
+
+impl Observer<QuadrupedEnv> for FinalHeight {
+    fn on_step(&mut self, _: &QuadrupedEnv, _: &[f32; 12], step: &Step<QuadrupedObservation>) {
+        self.0 = step.observation.torso_position[2];
+    }
+}
+
 /// One episode on the project's Aibo: the gait trotting, or holding its first posture.
 fn run(config: &QuadrupedConfig, locus: Option<GaitLocus>, trot: bool) -> Outcome {
     let aibo = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/aibo.urdf");
@@ -61,20 +71,22 @@ fn run(config: &QuadrupedConfig, locus: Option<GaitLocus>, trot: bool) -> Outcom
     let mut gait = GaitController::new(&legs, locus).expect("a valid gait");
     let posture = gait.starting_posture();
     env.set_initial_joints(posture);
-    let mut obs = env.reset(1);
-    loop {
-        let action = if trot { gait.act(&obs) } else { posture };
-        let step = env.step(&action);
-        obs = step.observation;
-        if step.terminated || step.truncated {
-            break;
-        }
-    }
-    let m = env.metrics();
+    let mut height = FinalHeight(f32::NAN);
+    let episode = if trot {
+        run_episode(&mut env, 1, &mut gait, &mut height)
+    } else {
+        run_episode(
+            &mut env,
+            1,
+            &mut |_: &QuadrupedObservation| posture,
+            &mut height,
+        )
+    };
+    let m = episode.outcome;
     assert!(!m.fell, "{m:?} under {config:?}");
     Outcome {
         distance_m: m.distance_m,
-        final_height_m: obs.torso_position[2],
+        final_height_m: height.0,
     }
 }
 

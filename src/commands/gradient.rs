@@ -6,18 +6,20 @@
 pub mod config;
 pub mod report;
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use kestrel_optim::study::{StudyReport, run_study_with_progress};
-use kestrel_optim::{Evaluator, ParamSpace};
+use kestrel_config::ConfigKind;
+use kestrel_config::file::{load, peek_kind};
+use kestrel_optim::study::{StudyReport, StudyRow, run_study_with_progress};
+use kestrel_optim::{Evaluator, LocalEvaluator};
+use kestrel_tasks::{HoverTask, NamedParams, Task};
 use serde_json::json;
 
 use crate::cli::GradientArgs;
-use crate::commands::thread_pool;
-use crate::config::Task;
+use crate::commands::{build_task, thread_pool};
 use crate::error::InputError;
 use crate::run_dir;
-use crate::tasks::hover::{HoverTask, named_params};
 use config::GradientRunConfig;
 
 /// The study's JSON file in the out directory; written last, it marks the study complete.
@@ -28,8 +30,8 @@ pub const STUDY_SVG: &str = "study.svg";
 /// Runs `kestrel gradient`.
 pub fn run(args: &GradientArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let kind = crate::config::peek_task(&args.config)?;
-    if kind != Task::Gradient {
+    let kind = peek_kind(&args.config)?;
+    if kind != ConfigKind::Gradient {
         return Err(InputError::new(format!(
             "{}: key `task` is \"{}\": kestrel gradient runs configs with task = \"gradient\" \
              (see configs/gradient.toml); run `kestrel {}` with this one",
@@ -39,9 +41,47 @@ pub fn run(args: &GradientArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let config: GradientRunConfig = crate::config::load(&args.config, &args.overrides)?;
-    let task = config.task_instance()?;
-    let theta = config.theta();
+    let (config, source) = load::<GradientRunConfig>(&args.config, &args.overrides)?;
+    let task: HoverTask = build_task(config.as_hover(), &source)?;
+    let dir = out_dir(args)?;
+    let evaluator = LocalEvaluator::from_pool(thread_pool(args.threads)?);
+    if !args.quiet {
+        eprintln!("{}", banner(&config, &task, &evaluator, &dir));
+    }
+    let quiet = args.quiet;
+    let report = run_study_with_progress(
+        &evaluator,
+        task.objective(),
+        task.space(),
+        task.initial(),
+        &config.gradient,
+        |row| {
+            if !quiet {
+                eprintln!("{}", progress_line(row, started.elapsed().as_secs_f64()));
+            }
+        },
+    )
+    .map_err(|e| InputError::new(format!("{}: {e}", args.config.display())))?;
+    let seconds = started.elapsed().as_secs_f64();
+    write_study(&dir, &config, &task, &evaluator, &report, seconds)?;
+    if args.json {
+        let out = json!({
+            "reference": report.reference,
+            "rows": report.rows,
+            "fits": report.fits,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        print!("{}", report::table(&report));
+    }
+    if !args.quiet {
+        eprintln!("wrote {} in {seconds:.1} s", dir.display());
+    }
+    Ok(())
+}
+
+/// The out directory, prepared: a completed study is kept unless `--force`.
+fn out_dir(args: &GradientArgs) -> anyhow::Result<PathBuf> {
     let dir = args
         .out
         .clone()
@@ -55,89 +95,75 @@ pub fn run(args: &GradientArgs) -> anyhow::Result<()> {
         .into());
     }
     run_dir::prepare(&dir, args.force)?;
-    let pool = thread_pool(args.threads)?;
-    let evaluator = Evaluator::from_pool(pool);
-    let space = ParamSpace::new(HoverTask::scale())?;
-    let study = &config.gradient;
-    let planned = study.planned_rollouts(space.dim());
-    if !args.quiet {
-        eprintln!(
-            "kestrel gradient: {} estimators x {} seedings, N {}..{} in {} budgets, {} \
-             repetitions; reference: central, fixed, {} episodes, eps {}; {planned} rollouts \
-             on {} threads -> {}",
-            study.estimators.len(),
-            study.seedings.len(),
-            study.min_rollouts,
-            study.max_rollouts,
-            study.budgets,
-            study.repetitions,
-            study.reference_episodes,
-            study.reference_eps,
-            evaluator.threads(),
-            dir.display()
-        );
-    }
-    let quiet = args.quiet;
-    let report = run_study_with_progress(&evaluator, &task, &space, &theta, study, |row| {
-        if !quiet {
-            eprintln!(
-                "{:<13} {:<11} N {:>6}  eps {:<8.4} rmse {:.4e}  cosine {:.3}  {:.0} s",
-                row.estimator.name(),
-                row.seeding.name(),
-                row.n,
-                row.eps,
-                row.rmse,
-                row.cosine,
-                started.elapsed().as_secs_f64()
-            );
-        }
-    })
-    .map_err(|e| InputError::new(format!("{}: {e}", args.config.display())))?;
-    let seconds = started.elapsed().as_secs_f64();
+    Ok(dir)
+}
 
+/// The line announcing the study and its size.
+fn banner(
+    config: &GradientRunConfig,
+    task: &HoverTask,
+    evaluator: &dyn Evaluator,
+    dir: &Path,
+) -> String {
+    let study = &config.gradient;
+    format!(
+        "kestrel gradient: {} estimators x {} seedings, N {}..{} in {} budgets, {} \
+         repetitions; reference: central, fixed, {} episodes, eps {}; {} rollouts on {} \
+         threads -> {}",
+        study.estimators.len(),
+        study.seedings.len(),
+        study.min_rollouts,
+        study.max_rollouts,
+        study.budgets,
+        study.repetitions,
+        study.reference_episodes,
+        study.reference_eps,
+        study.planned_rollouts(task.space().dim()),
+        evaluator.threads(),
+        dir.display()
+    )
+}
+
+fn progress_line(row: &StudyRow, seconds: f64) -> String {
+    format!(
+        "{:<13} {:<11} N {:>6}  eps {:<8.4} rmse {:.4e}  cosine {:.3}  {seconds:.0} s",
+        row.estimator.name(),
+        row.seeding.name(),
+        row.n,
+        row.eps,
+        row.rmse,
+        row.cosine,
+    )
+}
+
+/// study.svg, config.toml, then study.json: written last, it marks the study complete.
+fn write_study(
+    dir: &Path,
+    config: &GradientRunConfig,
+    task: &HoverTask,
+    evaluator: &dyn Evaluator,
+    report: &StudyReport,
+    seconds: f64,
+) -> anyhow::Result<()> {
     let write = |name: &str, bytes: &[u8]| {
         run_dir::write_atomic(&dir.join(name), bytes)
             .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", dir.join(name).display()))
     };
-    let svg = report::svg(&report).map_err(|e| anyhow::anyhow!("cannot draw the plot: {e}"))?;
-    write(STUDY_SVG, svg.as_bytes())?;
-    write("config.toml", toml::to_string(&config)?.as_bytes())?;
+    write(STUDY_SVG, report::svg(report)?.as_bytes())?;
+    write("config.toml", toml::to_string(config)?.as_bytes())?;
     let file = json!({
         "task": "gradient",
-        "theta": named_params(&theta)
-            .into_iter()
-            .map(|(k, v)| (k.to_owned(), json!(v)))
-            .collect::<serde_json::Map<_, _>>(),
+        "theta": NamedParams { names: task.param_names(), values: task.initial() },
         "threads": evaluator.threads(),
-        "planned_rollouts": planned,
+        "planned_rollouts": config.gradient.planned_rollouts(task.space().dim()),
         "wall_seconds": seconds,
-        "claims": report::claims(&report),
+        "claims": report::claims(report),
         "reference": report.reference,
         "rows": report.rows,
         "fits": report.fits,
     });
-    // Last: study.json marks the study complete.
     write(
         STUDY_JSON,
         (serde_json::to_string_pretty(&file)? + "\n").as_bytes(),
-    )?;
-
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&stdout_json(&report))?);
-    } else {
-        print!("{}", report::table(&report));
-    }
-    if !args.quiet {
-        eprintln!("wrote {} in {seconds:.1} s", dir.display());
-    }
-    Ok(())
-}
-
-/// What `--json` prints: `{reference, rows, fits}`.
-fn stdout_json(report: &StudyReport) -> serde_json::Value {
-    json!({
-        "reference": report.reference,
-        "rows": report.rows,
-        "fits": report.fits,
-    })
+    )
 }

@@ -11,6 +11,11 @@ pub mod search;
 
 use std::sync::Arc;
 
+use kestrel_config::ConfigSource;
+use kestrel_tasks::{Task, TaskError};
+
+use crate::error::InputError;
+
 /// A rayon pool of `threads` workers (all cores when `None`).
 pub fn thread_pool(threads: Option<u16>) -> anyhow::Result<Arc<rayon::ThreadPool>> {
     let n = threads.map_or_else(
@@ -22,4 +27,12 @@ pub fn thread_pool(threads: Option<u16>) -> anyhow::Result<Arc<rayon::ThreadPool
         .build()
         .map_err(|e| anyhow::anyhow!("cannot start {n} worker threads: {e}"))?;
     Ok(Arc::new(pool))
+}
+
+/// The task for `config`, its config errors located in the config's `source`.
+pub fn build_task<T: Task>(config: T::Config, source: &ConfigSource) -> Result<T, InputError> {
+    T::new(config).map_err(|e| match e {
+        TaskError::Config(e) => source.locate(e).into(),
+        other => InputError::new(other.to_string()),
+    })
 }

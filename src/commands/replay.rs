@@ -2,20 +2,19 @@
 
 use std::path::{Path, PathBuf};
 
-use kestrel_optim::SeedStreams;
-use kestrel_policies::HOVER_PARAM_NAMES;
-use kestrel_policies::gait::PARAM_NAMES;
+use kestrel_config::ConfigKind;
+use kestrel_config::file::{load, peek_kind};
+use kestrel_tasks::scene::Scene;
+use kestrel_tasks::{GaitTask, HoverTask, Task, Watched};
 
-use crate::config::{self, Task};
+use crate::commands::build_task;
 use crate::error::InputError;
-use crate::replay::{gait_scene, hover_scene, render_html};
+use crate::replay::render_html;
 use crate::run_dir;
-use crate::tasks::gait::GaitRunConfig;
-use crate::tasks::hover::HoverRunConfig;
 
 /// Runs `kestrel replay`; returns the page's path.
 pub fn run(dir: &Path, out: Option<&Path>) -> anyhow::Result<PathBuf> {
-    let config_path = dir.join("config.toml");
+    let config_path = dir.join(run_dir::CONFIG);
     if !config_path.exists() {
         return Err(InputError::new(format!(
             "{}: not a kestrel run directory (no config.toml)",
@@ -23,23 +22,9 @@ pub fn run(dir: &Path, out: Option<&Path>) -> anyhow::Result<PathBuf> {
         ))
         .into());
     }
-    let params_path = dir.join(run_dir::PARAMS);
-    let scene = match config::peek_task(&config_path)? {
-        Task::Hover => {
-            let config: HoverRunConfig = config::load(&config_path, &[])?;
-            let task = config.task_instance()?;
-            let params = run_dir::read_params(&params_path, "hover", &HOVER_PARAM_NAMES)?;
-            let seed = SeedStreams::new(config.search.seed).held_out_seeds(1)[0];
-            hover_scene(&config, &task, &params, seed)?
-        }
-        Task::Gait => {
-            let config: GaitRunConfig = config::load(&config_path, &[])?;
-            let task = config.task_instance()?;
-            let params = run_dir::read_params(&params_path, "gait", &PARAM_NAMES)?;
-            // The episode trajectory.csv and gait.svg show: the first held-out seed.
-            let seed = SeedStreams::new(config.search.seed).held_out_seeds(1)[0];
-            gait_scene(&task, &params, seed)?
-        }
+    let scene = match peek_kind(&config_path)? {
+        ConfigKind::Hover => scene::<HoverTask>(dir, &config_path)?,
+        ConfigKind::Gait => scene::<GaitTask>(dir, &config_path)?,
         other => {
             return Err(InputError::new(format!(
                 "{}: kestrel replay does not replay {} runs",
@@ -53,4 +38,18 @@ pub fn run(dir: &Path, out: Option<&Path>) -> anyhow::Result<PathBuf> {
     run_dir::write_atomic(&out, render_html(&scene)?.as_bytes())
         .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", out.display()))?;
     Ok(out)
+}
+
+/// The episode trajectory.csv and the run's plot show: the final parameters on the first
+/// held-out seed, re-simulated (a run is a pure function of its config and parameters).
+fn scene<T: Task>(dir: &Path, config_path: &Path) -> anyhow::Result<Scene> {
+    let (config, source) = load::<T::Config>(config_path, &[])?;
+    let task: T = build_task(config, &source)?;
+    let params_path = dir.join(run_dir::PARAMS);
+    let params = run_dir::read_params(&params_path, T::NAME, task.param_names())?;
+    let seed = task.held_out_seeds(1)[0];
+    let watched = task
+        .watch(&params, seed)
+        .map_err(|e| InputError::new(format!("{}: {e}", params_path.display())))?;
+    Ok(watched.scene().clone())
 }

@@ -3,13 +3,7 @@
 //! A run is a pure function of its config and parameters, so the replay re-simulates the
 //! held-out episode whose numbers are in `trajectory.csv` rather than storing poses in the run.
 
-mod gait;
-mod hover;
-mod scene;
-
-pub use gait::gait_scene;
-pub use hover::hover_scene;
-pub use scene::{Frame, Primitive, Scene, SceneBody, pose_array};
+use kestrel_tasks::scene::Scene;
 
 /// The viewer page; the scene's JSON replaces the marker.
 const VIEWER: &str = include_str!("viewer.html");

@@ -1,7 +1,8 @@
 //! The search's configuration: a plain struct read from the `[search]` table of a task
 //! config.
 
-use crate::{AdamParams, EstimatorSettings, Method, OptimError, Seeding, StepRule};
+use crate::{AdamParams, EstimatorSettings, Method, Seeding, StepRule};
+use kestrel_config::{KeyError, check};
 use serde::{Deserialize, Serialize};
 
 /// Search configuration. Every key has a default; unknown keys are rejected.
@@ -77,26 +78,14 @@ impl Default for SearchConfig {
     }
 }
 
-fn positive(key: &str, v: f64) -> Result<(), OptimError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(OptimError::invalid(
-            format!("search.{key}"),
-            format!("must be > 0 (got {v})"),
-        ))
-    }
+fn positive(key: &str, v: f64) -> Result<(), KeyError> {
+    check::positive(&format!("search.{key}"), v)
 }
 
-fn unit_interval(key: &str, v: f64) -> Result<(), OptimError> {
-    if (0.0..1.0).contains(&v) {
-        Ok(())
-    } else {
-        Err(OptimError::invalid(
-            format!("search.{key}"),
-            format!("must be in [0, 1) (got {v})"),
-        ))
-    }
+fn unit_interval(key: &str, v: f64) -> Result<(), KeyError> {
+    check::require((0.0..1.0).contains(&v), &format!("search.{key}"), || {
+        format!("must be in [0, 1) (got {v})")
+    })
 }
 
 impl SearchConfig {
@@ -145,9 +134,9 @@ impl SearchConfig {
 
     /// Check every value that does not depend on the task; the error names the key
     /// (`search.eps must be > 0 (got 0)`).
-    pub fn validate(&self) -> Result<(), OptimError> {
+    pub fn validate(&self) -> Result<(), KeyError> {
         if self.episodes == 0 {
-            return Err(OptimError::invalid("search.episodes", "must be at least 1"));
+            return Err(KeyError::new("search.episodes", "must be at least 1"));
         }
         positive("eps", self.eps)?;
         positive("sigma", self.sigma)?;
@@ -157,10 +146,7 @@ impl SearchConfig {
         unit_interval("adam_beta2", self.adam_beta2)?;
         if let Some(p) = self.perturbations {
             if p == 0 {
-                return Err(OptimError::invalid(
-                    "search.perturbations",
-                    "must be at least 1",
-                ));
+                return Err(KeyError::new("search.perturbations", "must be at least 1"));
             }
         }
         Ok(())
@@ -168,7 +154,7 @@ impl SearchConfig {
 
     /// [`validate`](Self::validate), plus the checks that need the parameter count
     /// (regression needs `perturbations >= dim`).
-    pub fn validate_for(&self, dim: usize) -> Result<(), OptimError> {
+    pub fn validate_for(&self, dim: usize) -> Result<(), KeyError> {
         self.validate()?;
         self.estimator_settings(dim).validate(dim)
     }

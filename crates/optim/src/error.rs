@@ -1,18 +1,14 @@
 //! The crate's error type.
 
+use kestrel_config::KeyError;
+
 /// What can go wrong before or during a search. Every variant names what it is about, so
 /// that a CLI can print it as the whole message.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum OptimError {
-    /// A config value is out of range: `key` is its dotted path (`search.eps`), `expected`
-    /// what it must be (`must be > 0`).
-    #[error("{key} {expected}")]
-    Invalid {
-        /// Dotted config key.
-        key: String,
-        /// What was expected, as a sentence fragment starting with a verb.
-        expected: String,
-    },
+    /// A config value is out of range: its dotted key (`search.eps`) and what it must be.
+    #[error(transparent)]
+    Invalid(#[from] KeyError),
     /// A vector's length does not match the objective's parameter count.
     #[error("{what} has {got} entries but the objective has {dim} parameters")]
     Dimension {
@@ -45,12 +41,9 @@ impl OptimError {
     /// ```
     /// use kestrel_optim::OptimError;
     /// let e = OptimError::invalid("search.eps", "must be > 0");
-    /// assert_eq!(e.to_string(), "search.eps must be > 0");
+    /// assert_eq!(e.to_string(), "key `search.eps` must be > 0");
     /// ```
     pub fn invalid(key: impl Into<String>, expected: impl Into<String>) -> Self {
-        OptimError::Invalid {
-            key: key.into(),
-            expected: expected.into(),
-        }
+        OptimError::Invalid(KeyError::new(key, expected))
     }
 }

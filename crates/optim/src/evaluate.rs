@@ -1,9 +1,15 @@
-//! Batched parallel rollouts, bit-identical for any thread count.
+//! Batched rollouts, bit-identical for any thread, rank or worker count.
 //!
-//! Each rollout is a pure function of its job, rayon computes them in any order, and the
-//! results come back in job order; every sum over them is then taken sequentially in that
-//! order. Floating-point addition is not associative, so this ordering is what makes a run
-//! on 1 thread and on 16 threads agree to the last bit.
+//! Every batch a search, a held-out score or a study runs goes through an [`Evaluator`]: it
+//! is given the rollouts to run as (point, scenario) [`Job`]s and returns their results in
+//! job order. Each rollout is a pure function of its job, so an evaluator may run them in
+//! any order, on any number of threads or machines; every sum over them is then taken
+//! sequentially in job order. Floating-point addition is not associative, so this ordering
+//! is what makes a run on 1 thread, on 16 threads and on 64 MPI ranks agree to the last bit.
+//!
+//! [`LocalEvaluator`] runs batches on a rayon pool of its own. A distributed evaluator (MPI,
+//! Ray) implements the same trait; it needs the same objectives on every process, which is
+//! why objectives are pure functions of a config that every process can build.
 
 use crate::{ExploredRollout, ExploringObjective, Objective, OptimError, Rollout, RolloutStatus};
 use rayon::prelude::*;
@@ -34,6 +40,15 @@ impl RolloutCounts {
             RolloutStatus::Diverged => self.diverged += 1,
         }
     }
+
+    /// The tallies of `rollouts`.
+    pub fn of(rollouts: &[Rollout]) -> Self {
+        let mut counts = Self::default();
+        for r in rollouts {
+            counts.record(r.status, r.steps);
+        }
+        counts
+    }
 }
 
 impl std::ops::AddAssign for RolloutCounts {
@@ -46,7 +61,7 @@ impl std::ops::AddAssign for RolloutCounts {
 }
 
 /// One rollout to run: which point of a batch, on which scenario.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Job {
     /// Row of the batch's point matrix.
     pub point: usize,
@@ -55,7 +70,7 @@ pub struct Job {
 }
 
 /// One exploring rollout to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ExploreJob {
     /// Scenario seed.
     pub scenario_seed: u64,
@@ -63,21 +78,100 @@ pub struct ExploreJob {
     pub exploration_seed: u64,
 }
 
-/// Mean return of one parameter vector over a set of scenarios.
+/// One parameter vector scored over a set of scenarios.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     /// Mean episode return.
     pub mean_return: f64,
-    /// Each scenario's return, in seed order.
-    pub returns: Vec<f64>,
+    /// Each scenario's rollout, in seed order.
+    pub rollouts: Vec<Rollout>,
     /// Tallies.
     pub counts: RolloutCounts,
 }
 
-/// Runs batches of rollouts on a rayon thread pool of its own.
+impl Evaluation {
+    /// Each scenario's return, in seed order.
+    pub fn returns(&self) -> Vec<f64> {
+        self.rollouts.iter().map(|r| r.episode_return).collect()
+    }
+}
+
+/// Runs batches of rollouts and returns them in job order.
+///
+/// Implement [`rollouts`](Self::rollouts) and [`explore`](Self::explore); the reductions
+/// ([`evaluate`](Self::evaluate), [`point_means`](Self::point_means)) are provided and sum
+/// in job order, whatever the implementation.
+pub trait Evaluator: Sync {
+    /// Worker threads this process runs rollouts on.
+    fn threads(&self) -> usize;
+
+    /// Run `jobs` of `objective`; `points` is row-major, `objective.dim()` values per point.
+    /// Results are in job order.
+    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout>;
+
+    /// Run exploring rollouts of `params` into `out`, one per job in job order (`out` is
+    /// resized to `jobs.len()`; its buffers are reused, so keep it between calls).
+    fn explore(
+        &self,
+        objective: &dyn ExploringObjective,
+        params: &[f64],
+        jobs: &[ExploreJob],
+        sigma: f64,
+        out: &mut Vec<ExploredRollout>,
+    );
+
+    /// Score `params` on `seeds` (held-out evaluation, or the current iterate).
+    fn evaluate(&self, objective: &dyn Objective, params: &[f64], seeds: &[u64]) -> Evaluation {
+        let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { point: 0, seed }).collect();
+        let rollouts = self.rollouts(objective, params, &jobs);
+        let mut sum = 0.0;
+        for r in &rollouts {
+            sum += r.episode_return;
+        }
+        Evaluation {
+            mean_return: if rollouts.is_empty() {
+                0.0
+            } else {
+                sum / rollouts.len() as f64
+            },
+            counts: RolloutCounts::of(&rollouts),
+            rollouts,
+        }
+    }
+
+    /// Mean return of each of `n_points` points over its own scenario seeds
+    /// (`seeds_for(point)`), with tallies.
+    fn point_means<'s>(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        n_points: usize,
+        seeds_for: &dyn Fn(usize) -> &'s [u64],
+    ) -> (Vec<f64>, RolloutCounts) {
+        let mut jobs = Vec::new();
+        for point in 0..n_points {
+            jobs.extend(seeds_for(point).iter().map(|&seed| Job { point, seed }));
+        }
+        let results = self.rollouts(objective, points, &jobs);
+        let mut sums = vec![0.0; n_points];
+        let mut per_point = vec![0usize; n_points];
+        for (job, r) in jobs.iter().zip(&results) {
+            sums[job.point] += r.episode_return;
+            per_point[job.point] += 1;
+        }
+        let means = sums
+            .iter()
+            .zip(&per_point)
+            .map(|(s, &c)| if c == 0 { 0.0 } else { s / c as f64 })
+            .collect();
+        (means, RolloutCounts::of(&results))
+    }
+}
+
+/// Runs batches of rollouts on a rayon thread pool of its own: the evaluator of one process.
 ///
 /// ```
-/// use kestrel_optim::{Evaluator, Objective, Rollout};
+/// use kestrel_optim::{Evaluator, LocalEvaluator, Objective, Rollout};
 /// struct Sum;
 /// impl Objective for Sum {
 ///     fn dim(&self) -> usize { 2 }
@@ -85,17 +179,17 @@ pub struct Evaluation {
 ///         Rollout::completed(p[0] + p[1] + seed as f64, 1)
 ///     }
 /// }
-/// let eval = Evaluator::new(2).unwrap();
+/// let eval = LocalEvaluator::new(2).unwrap();
 /// let e = eval.evaluate(&Sum, &[1.0, 2.0], &[0, 10]);
-/// assert_eq!(e.returns, vec![3.0, 13.0]);
+/// assert_eq!(e.returns(), vec![3.0, 13.0]);
 /// assert_eq!(e.mean_return, 8.0);
 /// ```
 #[derive(Clone, Debug)]
-pub struct Evaluator {
+pub struct LocalEvaluator {
     pool: Arc<rayon::ThreadPool>,
 }
 
-impl Evaluator {
+impl LocalEvaluator {
     /// An evaluator with `threads` worker threads (the CLI's `--threads`; at least 1).
     pub fn new(threads: usize) -> Result<Self, OptimError> {
         if threads == 0 {
@@ -114,24 +208,28 @@ impl Evaluator {
         })
     }
 
+    /// An evaluator with one worker thread per core.
+    pub fn all_cores() -> Result<Self, OptimError> {
+        Self::new(std::thread::available_parallelism().map_or(1, |n| n.get()))
+    }
+
     /// An evaluator on an existing pool.
     pub fn from_pool(pool: Arc<rayon::ThreadPool>) -> Self {
         Self { pool }
     }
 
-    /// Worker threads.
-    pub fn threads(&self) -> usize {
+    /// The pool, for work of the caller's own that should share its threads.
+    pub fn pool(&self) -> &rayon::ThreadPool {
+        &self.pool
+    }
+}
+
+impl Evaluator for LocalEvaluator {
+    fn threads(&self) -> usize {
         self.pool.current_num_threads()
     }
 
-    /// Run `jobs`; `points` is row-major, `objective.dim()` values per point. Results are in
-    /// job order.
-    pub fn rollouts<O: Objective + ?Sized>(
-        &self,
-        objective: &O,
-        points: &[f64],
-        jobs: &[Job],
-    ) -> Vec<Rollout> {
+    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout> {
         let dim = objective.dim();
         self.pool.install(|| {
             jobs.par_iter()
@@ -143,76 +241,14 @@ impl Evaluator {
         })
     }
 
-    /// Mean return of each of `n_points` points over its own scenario seeds
-    /// (`seeds_for(point)`), with tallies.
-    pub fn point_means<'s, O, F>(
+    fn explore(
         &self,
-        objective: &O,
-        points: &[f64],
-        n_points: usize,
-        seeds_for: F,
-    ) -> (Vec<f64>, RolloutCounts)
-    where
-        O: Objective + ?Sized,
-        F: Fn(usize) -> &'s [u64],
-    {
-        let mut jobs = Vec::new();
-        for point in 0..n_points {
-            jobs.extend(seeds_for(point).iter().map(|&seed| Job { point, seed }));
-        }
-        let results = self.rollouts(objective, points, &jobs);
-        let mut sums = vec![0.0; n_points];
-        let mut counts_per_point = vec![0usize; n_points];
-        let mut counts = RolloutCounts::default();
-        for (job, r) in jobs.iter().zip(&results) {
-            sums[job.point] += r.episode_return;
-            counts_per_point[job.point] += 1;
-            counts.record(r.status, r.steps);
-        }
-        let means = sums
-            .iter()
-            .zip(&counts_per_point)
-            .map(|(s, &c)| if c == 0 { 0.0 } else { s / c as f64 })
-            .collect();
-        (means, counts)
-    }
-
-    /// Score `params` on `seeds` (held-out evaluation, or the current iterate).
-    pub fn evaluate<O: Objective + ?Sized>(
-        &self,
-        objective: &O,
-        params: &[f64],
-        seeds: &[u64],
-    ) -> Evaluation {
-        let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { point: 0, seed }).collect();
-        let results = self.rollouts(objective, params, &jobs);
-        let mut counts = RolloutCounts::default();
-        let mut sum = 0.0;
-        for r in &results {
-            sum += r.episode_return;
-            counts.record(r.status, r.steps);
-        }
-        Evaluation {
-            mean_return: if results.is_empty() {
-                0.0
-            } else {
-                sum / results.len() as f64
-            },
-            returns: results.iter().map(|r| r.episode_return).collect(),
-            counts,
-        }
-    }
-
-    /// Run exploring rollouts of `params` into `out` (resized to `jobs.len()`; its buffers
-    /// are reused, so keep `out` between calls).
-    pub fn explore<E: ExploringObjective + ?Sized>(
-        &self,
-        objective: &E,
+        objective: &dyn ExploringObjective,
         params: &[f64],
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    ) -> RolloutCounts {
+    ) {
         out.resize_with(jobs.len(), ExploredRollout::default);
         let dim = objective.dim();
         self.pool.install(|| {
@@ -223,10 +259,5 @@ impl Evaluator {
                     objective.explore(params, job.scenario_seed, job.exploration_seed, sigma, o);
                 })
         });
-        let mut counts = RolloutCounts::default();
-        for o in out.iter() {
-            counts.record(o.status, o.steps() as u64);
-        }
-        counts
     }
 }

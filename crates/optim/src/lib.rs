@@ -4,8 +4,9 @@
 //! out); this crate searches it. It depends on no simulator: kestrel's hover and gait tasks
 //! are two users, a user's own crate can be another.
 //!
-//! - [`Evaluator`] runs batches of rollouts on a rayon pool, bit-identically for any thread
-//!   count.
+//! - [`Evaluator`] runs batches of rollouts and returns them in job order, so results are
+//!   bit-identical for any thread count; [`LocalEvaluator`] runs them on a rayon pool, and a
+//!   distributed evaluator (MPI, Ray) implements the same trait.
 //! - [`Seeding`] and [`SeedStreams`] decide which scenarios each rollout sees; held-out
 //!   evaluation seeds are guaranteed disjoint from search seeds.
 //! - [`Estimator`] implements the lecture's gradient estimators ([`Method`]): forward,
@@ -48,7 +49,7 @@
 //!     step_size = 0.1
 //! "#).unwrap();
 //! let mut search = Search::new(config, ParamSpace::unit(1), vec![0.0]).unwrap();
-//! let eval = Evaluator::new(2).unwrap();
+//! let eval = LocalEvaluator::new(2).unwrap();
 //! search.run(&eval, &Noisy, |_, _| Control::Continue).unwrap();
 //! assert!((search.state().theta[0] - 3.0).abs() < 0.2);
 //!
@@ -76,8 +77,10 @@ pub mod testing;
 pub use config::SearchConfig;
 pub use error::OptimError;
 pub use estimators::{Estimate, Estimator, EstimatorSettings, Method};
-pub use evaluate::{Evaluation, Evaluator, ExploreJob, Job, RolloutCounts};
-pub use objective::{ExploredRollout, ExploringObjective, Objective, Rollout, RolloutStatus};
+pub use evaluate::{Evaluation, Evaluator, ExploreJob, Job, LocalEvaluator, RolloutCounts};
+pub use objective::{
+    ExploredRollout, ExploringObjective, Metrics, Objective, Rollout, RolloutStatus,
+};
 pub use search::{Control, Finish, IterationRecord, Search, SearchState};
 pub use seeding::{ScenarioPlan, ScenarioRng, SeedStreams, Seeding, is_held_out_seed};
 pub use space::ParamSpace;
@@ -87,7 +90,8 @@ pub use step::{AdamParams, AdamState, StepRule};
 pub mod prelude {
     pub use crate::{
         Control, Estimator, EstimatorSettings, Evaluator, ExploredRollout, ExploringObjective,
-        IterationRecord, Method, Objective, OptimError, ParamSpace, Rollout, RolloutStatus,
-        ScenarioRng, Search, SearchConfig, SearchState, SeedStreams, Seeding, StepRule,
+        IterationRecord, LocalEvaluator, Method, Objective, OptimError, ParamSpace, Rollout,
+        RolloutStatus, ScenarioRng, Search, SearchConfig, SearchState, SeedStreams, Seeding,
+        StepRule,
     };
 }

@@ -21,6 +21,11 @@ pub enum RolloutStatus {
     Diverged,
 }
 
+/// Task-defined measurements of one rollout (a hover's squared position error, a gait's
+/// speed and foot slip): what held-out scores average besides the return. Each task names
+/// its slots; unused slots are 0.
+pub type Metrics = [f64; Rollout::METRICS];
+
 /// One rollout's outcome.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rollout {
@@ -30,9 +35,24 @@ pub struct Rollout {
     pub status: RolloutStatus,
     /// Control steps simulated.
     pub steps: u64,
+    /// The task's measurements (all 0 for an objective that has none).
+    pub metrics: Metrics,
 }
 
 impl Rollout {
+    /// Slots in [`Rollout::metrics`].
+    pub const METRICS: usize = 8;
+
+    /// A rollout that ended as `status`, with no measurements.
+    pub fn new(episode_return: f64, status: RolloutStatus, steps: u64) -> Self {
+        Self {
+            episode_return,
+            status,
+            steps,
+            metrics: [0.0; Self::METRICS],
+        }
+    }
+
     /// A rollout that ran to its horizon.
     ///
     /// ```
@@ -41,11 +61,13 @@ impl Rollout {
     /// assert_eq!(r.status, RolloutStatus::Completed);
     /// ```
     pub fn completed(episode_return: f64, steps: u64) -> Self {
-        Self {
-            episode_return,
-            status: RolloutStatus::Completed,
-            steps,
-        }
+        Self::new(episode_return, RolloutStatus::Completed, steps)
+    }
+
+    /// The same rollout with `metrics` recorded.
+    pub fn with_metrics(mut self, metrics: Metrics) -> Self {
+        self.metrics = metrics;
+        self
     }
 }
 

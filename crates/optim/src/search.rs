@@ -76,7 +76,7 @@ pub enum Finish {
 /// let objective = NoisyQuadratic::new(vec![1.0, -1.0], vec![1.0, 1.0], 0.1);
 /// let config = SearchConfig { iterations: 30, ..SearchConfig::default() };
 /// let mut search = Search::new(config, ParamSpace::unit(2), vec![0.0, 0.0]).unwrap();
-/// let eval = Evaluator::new(2).unwrap();
+/// let eval = LocalEvaluator::new(2).unwrap();
 /// search.run(&eval, &objective, |record, _state| {
 ///     assert!(record.objective.is_finite());
 ///     Control::Continue
@@ -173,10 +173,10 @@ impl Search {
     }
 
     /// Run one iteration: estimate at theta, step, record.
-    pub fn step<O: Objective + ?Sized>(
+    pub fn step(
         &mut self,
-        eval: &Evaluator,
-        objective: &O,
+        eval: &dyn Evaluator,
+        objective: &dyn Objective,
     ) -> Result<IterationRecord, OptimError> {
         let iteration = self.state.iteration;
         let estimate = self.estimator.estimate(
@@ -227,14 +227,13 @@ impl Search {
 
     /// Run the remaining iterations, calling `callback` after each with its record and the
     /// new state (print progress, write a checkpoint); it may stop the search.
-    pub fn run<O, F>(
+    pub fn run<F>(
         &mut self,
-        eval: &Evaluator,
-        objective: &O,
+        eval: &dyn Evaluator,
+        objective: &dyn Objective,
         mut callback: F,
     ) -> Result<Finish, OptimError>
     where
-        O: Objective + ?Sized,
         F: FnMut(&IterationRecord, &SearchState) -> Control,
     {
         while !self.is_finished() {

@@ -10,6 +10,7 @@ use crate::{
     Estimator, EstimatorSettings, Evaluator, Job, Method, Objective, OptimError, ParamSpace,
     SeedStreams, Seeding,
 };
+use kestrel_config::KeyError;
 use serde::{Deserialize, Serialize};
 
 /// What to study. Every key has a default; unknown keys are rejected.
@@ -103,23 +104,23 @@ impl StudyConfig {
     }
 
     /// Check the values; errors name the key under `gradient.`.
-    pub fn validate(&self) -> Result<(), OptimError> {
+    pub fn validate(&self) -> Result<(), KeyError> {
         let key = |k: &str| format!("gradient.{k}");
         if self.estimators.is_empty() {
-            return Err(OptimError::invalid(key("estimators"), "must not be empty"));
+            return Err(KeyError::new(key("estimators"), "must not be empty"));
         }
         if self.estimators.contains(&Method::KohlStone) {
-            return Err(OptimError::invalid(
+            return Err(KeyError::new(
                 key("estimators"),
                 "must not contain `kohl-stone` (its step is not a gradient estimate); use \
                  forward, central, regression, lr-action or lr-parameter",
             ));
         }
         if self.seedings.is_empty() {
-            return Err(OptimError::invalid(key("seedings"), "must not be empty"));
+            return Err(KeyError::new(key("seedings"), "must not be empty"));
         }
         if self.min_rollouts == 0 || self.min_rollouts > self.max_rollouts {
-            return Err(OptimError::invalid(
+            return Err(KeyError::new(
                 key("min_rollouts"),
                 format!(
                     "must be at least 1 and at most max_rollouts {} (got {})",
@@ -128,33 +129,30 @@ impl StudyConfig {
             ));
         }
         if self.budgets == 0 {
-            return Err(OptimError::invalid(key("budgets"), "must be at least 1"));
+            return Err(KeyError::new(key("budgets"), "must be at least 1"));
         }
         if self.repetitions < 2 {
-            return Err(OptimError::invalid(
-                key("repetitions"),
-                "must be at least 2",
-            ));
+            return Err(KeyError::new(key("repetitions"), "must be at least 2"));
         }
         for (name, grid) in [
             ("eps_grid", &self.eps_grid),
             ("action_sigmas", &self.action_sigmas),
         ] {
             if grid.is_empty() || grid.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-                return Err(OptimError::invalid(
+                return Err(KeyError::new(
                     key(name),
                     "must be a non-empty list of values > 0",
                 ));
             }
         }
         if self.reference_episodes < 2 {
-            return Err(OptimError::invalid(
+            return Err(KeyError::new(
                 key("reference_episodes"),
                 "must be at least 2",
             ));
         }
         if !(self.reference_eps.is_finite() && self.reference_eps > 0.0) {
-            return Err(OptimError::invalid(key("reference_eps"), "must be > 0"));
+            return Err(KeyError::new(key("reference_eps"), "must be > 0"));
         }
         Ok(())
     }
@@ -279,9 +277,9 @@ pub fn fit_line(x: &[f64], y: &[f64]) -> (f64, f64) {
 
 /// Central differences with `episodes` fixed held-out scenarios, with per-coordinate
 /// standard errors from the spread of the per-scenario differences.
-pub fn reference_gradient<O: Objective + ?Sized>(
-    eval: &Evaluator,
-    objective: &O,
+pub fn reference_gradient(
+    eval: &dyn Evaluator,
+    objective: &dyn Objective,
     space: &ParamSpace,
     theta: &[f64],
     episodes: usize,
@@ -357,14 +355,14 @@ pub fn reference_gradient<O: Objective + ?Sized>(
 ///     reference_episodes: 200,
 ///     ..StudyConfig::default()
 /// };
-/// let eval = Evaluator::new(1).unwrap();
+/// let eval = LocalEvaluator::new(1).unwrap();
 /// let report = run_study(&eval, &objective, &ParamSpace::unit(1), &[0.0], &config).unwrap();
 /// assert_eq!(report.rows.len(), 3);
 /// assert!(report.rows.iter().all(|r| r.cosine > 0.9));
 /// ```
-pub fn run_study<O: Objective + ?Sized>(
-    eval: &Evaluator,
-    objective: &O,
+pub fn run_study(
+    eval: &dyn Evaluator,
+    objective: &dyn Objective,
     space: &ParamSpace,
     theta: &[f64],
     config: &StudyConfig,
@@ -374,24 +372,21 @@ pub fn run_study<O: Objective + ?Sized>(
 
 /// [`run_study`], calling `progress` with each row as it is finished (a long study on a
 /// real task takes minutes; the CLI shows them).
-pub fn run_study_with_progress<O, F>(
-    eval: &Evaluator,
-    objective: &O,
+pub fn run_study_with_progress<F>(
+    eval: &dyn Evaluator,
+    objective: &dyn Objective,
     space: &ParamSpace,
     theta: &[f64],
     config: &StudyConfig,
     mut progress: F,
 ) -> Result<StudyReport, OptimError>
 where
-    O: Objective + ?Sized,
     F: FnMut(&StudyRow),
 {
     config.validate()?;
-    let dim = space.dim();
     if config.estimators.contains(&Method::LrAction) && objective.as_exploring().is_none() {
         return Err(OptimError::NotExploring);
     }
-    let study_seeds = SeedStreams::new(config.seed);
     let reference = reference_gradient(
         eval,
         objective,
@@ -401,72 +396,28 @@ where
         config.reference_eps,
         config.seed,
     )?;
-    let budgets = geometric_range(config.min_rollouts, config.max_rollouts, config.budgets);
+    let study = Study {
+        eval,
+        objective,
+        space,
+        theta,
+        config,
+        seeds: SeedStreams::new(config.seed),
+        reference: &reference,
+    };
     let mut rows = Vec::new();
     let mut fits = Vec::new();
     for &method in &config.estimators {
-        let grid = match method {
-            Method::LrAction => &config.action_sigmas,
-            _ => &config.eps_grid,
-        };
         for &seeding in &config.seedings {
-            let mut layouts: Vec<(usize, usize)> = budgets
+            let series = study.series(method, seeding, &mut progress)?;
+            let fitted: Vec<&StudyRow> = series
                 .iter()
-                .map(|&b| layout(method, dim, b, config.perturbations))
+                .filter(|r| r.rmse > 0.0 && r.rmse.is_finite())
                 .collect();
-            layouts.dedup();
-            let mut fit_x = Vec::new();
-            let mut fit_y = Vec::new();
-            for &(episodes, perturbations) in &layouts {
-                let n = method.rollouts_per_estimate(dim, episodes, perturbations);
-                let mut best: Option<StudyRow> = None;
-                for &eps in grid {
-                    let settings = EstimatorSettings {
-                        method,
-                        seeding,
-                        episodes,
-                        eps,
-                        perturbations,
-                        sigma: eps,
-                    };
-                    let mut estimator = Estimator::new(settings);
-                    let mut sq = 0.0;
-                    let mut cos = 0.0;
-                    for r in 0..config.repetitions {
-                        let seeds = study_seeds.repetition(r as u64);
-                        let est =
-                            estimator.estimate(eval, objective, space, theta, &seeds, 0, false)?;
-                        let scaled = space.to_scaled(&est.gradient);
-                        sq += scaled
-                            .iter()
-                            .zip(&reference.scaled_gradient)
-                            .map(|(a, b)| (a - b).powi(2))
-                            .sum::<f64>();
-                        cos += cosine(&scaled, &reference.scaled_gradient);
-                    }
-                    let row = StudyRow {
-                        estimator: method,
-                        seeding,
-                        n,
-                        episodes,
-                        eps,
-                        rmse: (sq / config.repetitions as f64).sqrt(),
-                        cosine: cos / config.repetitions as f64,
-                    };
-                    if best.as_ref().is_none_or(|b| row.rmse < b.rmse) {
-                        best = Some(row);
-                    }
-                }
-                let best = best.expect("grids are non-empty");
-                if best.rmse > 0.0 && best.rmse.is_finite() {
-                    fit_x.push((best.n as f64).ln());
-                    fit_y.push(best.rmse.ln());
-                }
-                progress(&best);
-                rows.push(best);
-            }
-            if fit_x.len() >= 2 {
-                let (slope, intercept) = fit_line(&fit_x, &fit_y);
+            if fitted.len() >= 2 {
+                let x: Vec<f64> = fitted.iter().map(|r| (r.n as f64).ln()).collect();
+                let y: Vec<f64> = fitted.iter().map(|r| r.rmse.ln()).collect();
+                let (slope, intercept) = fit_line(&x, &y);
                 fits.push(StudyFit {
                     estimator: method,
                     seeding,
@@ -474,6 +425,7 @@ where
                     intercept,
                 });
             }
+            rows.extend(series);
         }
     }
     Ok(StudyReport {
@@ -481,4 +433,106 @@ where
         rows,
         fits,
     })
+}
+
+/// What every row of one study shares.
+struct Study<'a> {
+    eval: &'a dyn Evaluator,
+    objective: &'a dyn Objective,
+    space: &'a ParamSpace,
+    theta: &'a [f64],
+    config: &'a StudyConfig,
+    seeds: SeedStreams,
+    reference: &'a Reference,
+}
+
+impl Study<'_> {
+    /// The best row of each budget for one estimator and seeding, in budget order, each
+    /// passed to `progress` as it is finished.
+    fn series(
+        &self,
+        method: Method,
+        seeding: Seeding,
+        progress: &mut dyn FnMut(&StudyRow),
+    ) -> Result<Vec<StudyRow>, OptimError> {
+        let config = self.config;
+        let dim = self.space.dim();
+        let budgets = geometric_range(config.min_rollouts, config.max_rollouts, config.budgets);
+        let mut layouts: Vec<(usize, usize)> = budgets
+            .iter()
+            .map(|&b| layout(method, dim, b, config.perturbations))
+            .collect();
+        layouts.dedup();
+        let grid = match method {
+            Method::LrAction => &config.action_sigmas,
+            _ => &config.eps_grid,
+        };
+        let mut rows = Vec::with_capacity(layouts.len());
+        for (episodes, perturbations) in layouts {
+            let mut best: Option<StudyRow> = None;
+            for &eps in grid {
+                let settings = EstimatorSettings {
+                    method,
+                    seeding,
+                    episodes,
+                    eps,
+                    perturbations,
+                    sigma: eps,
+                };
+                let row = self.row(settings)?;
+                if best.as_ref().is_none_or(|b| row.rmse < b.rmse) {
+                    best = Some(row);
+                }
+            }
+            let best = best.expect("grids are non-empty");
+            progress(&best);
+            rows.push(best);
+        }
+        Ok(rows)
+    }
+
+    /// One estimator setting's RMSE and mean cosine against the reference over the
+    /// repetitions, each with fresh seeds.
+    fn row(&self, settings: EstimatorSettings) -> Result<StudyRow, OptimError> {
+        let reference = &self.reference.scaled_gradient;
+        let (method, seeding, episodes, eps) = (
+            settings.method,
+            settings.seeding,
+            settings.episodes,
+            settings.eps,
+        );
+        let n = method.rollouts_per_estimate(self.space.dim(), episodes, settings.perturbations);
+        let mut estimator = Estimator::new(settings);
+        let mut sq = 0.0;
+        let mut cos = 0.0;
+        for r in 0..self.config.repetitions {
+            let seeds = self.seeds.repetition(r as u64);
+            let est = estimator.estimate(
+                self.eval,
+                self.objective,
+                self.space,
+                self.theta,
+                &seeds,
+                0,
+                false,
+            )?;
+            let scaled = self.space.to_scaled(&est.gradient);
+            sq += scaled
+                .iter()
+                .zip(reference)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>();
+            cos += cosine(&scaled, reference);
+        }
+        let repetitions = self.config.repetitions as f64;
+        Ok(StudyRow {
+            estimator: method,
+            seeding,
+            n,
+            episodes,
+            eps,
+            rmse: (sq / repetitions).sqrt(),
+            cosine: cos / repetitions,
+        })
+    }
 }

@@ -9,8 +9,8 @@ use kestrel_optim::testing::{LinearQuadratic, NoisyQuadratic};
 
 const THETA: [f64; 3] = [0.5, 0.5, 0.0];
 
-fn evaluator() -> Evaluator {
-    Evaluator::new(2).unwrap()
+fn evaluator() -> LocalEvaluator {
+    LocalEvaluator::new(2).unwrap()
 }
 
 /// `reps` independent estimates (fresh master seed each).
@@ -88,7 +88,7 @@ fn linear_quadratic_closed_form_matches_simulation() {
     let seeds = SeedStreams::new(5).held_out_seeds(20_000);
     let sim = eval.evaluate(&lq, &THETA, &seeds);
     let sd = (sim
-        .returns
+        .returns()
         .iter()
         .map(|r| (r - sim.mean_return).powi(2))
         .sum::<f64>()
@@ -264,15 +264,12 @@ impl Objective for Boxed {
     fn rollout(&self, p: &[f64], seed: u64) -> Rollout {
         let outside = p.iter().any(|v| !(0.0..=1.0).contains(v));
         let r = -(p[0] - 2.0).powi(2) - p[1] * p[1] + 0.01 * ScenarioRng::new(seed).normal();
-        Rollout {
-            episode_return: r,
-            status: if outside {
-                RolloutStatus::Diverged
-            } else {
-                RolloutStatus::Completed
-            },
-            steps: 1,
-        }
+        let status = if outside {
+            RolloutStatus::Diverged
+        } else {
+            RolloutStatus::Completed
+        };
+        Rollout::new(r, status, 1)
     }
 }
 

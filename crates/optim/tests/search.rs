@@ -30,7 +30,7 @@ fn config(method: Method, seeding: Seeding) -> SearchConfig {
 #[test]
 fn every_method_improves_a_noisy_quadratic_on_held_out_seeds() {
     let q = quadratic();
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     let best = q.expected_return(&[1.0, -1.0, 0.5, 2.0]);
     for method in Method::ALL {
         for seeding in Seeding::ALL {
@@ -68,7 +68,7 @@ fn every_method_improves_a_noisy_quadratic_on_held_out_seeds() {
 #[test]
 fn kohl_stone_climbs_a_concave_objective_monotonically_on_average() {
     let q = quadratic();
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     let config = SearchConfig {
         step_size: Some(1.0),
         iterations: 60,
@@ -87,7 +87,7 @@ fn kohl_stone_climbs_a_concave_objective_monotonically_on_average() {
 #[test]
 fn every_step_rule_converges() {
     let q = quadratic();
-    let eval = Evaluator::new(1).unwrap();
+    let eval = LocalEvaluator::new(1).unwrap();
     for (rule, size) in [
         (StepRule::Fixed, 0.1),
         (StepRule::Normalised, 0.1),
@@ -117,7 +117,7 @@ fn run_to_json<O: Objective>(
     space: &ParamSpace,
     threads: usize,
 ) -> String {
-    let eval = Evaluator::new(threads).unwrap();
+    let eval = LocalEvaluator::new(threads).unwrap();
     let mut search = Search::new(config.clone(), space.clone(), vec![0.2, 0.1, 0.0]).unwrap();
     search
         .run(&eval, objective, |_, _| Control::Continue)
@@ -173,7 +173,7 @@ fn a_resumed_checkpoint_ends_byte_identical_to_an_uninterrupted_run() {
         .unwrap()
         .with_bounds(vec![0.0, 0.0, -1.0], vec![2.0, 2.0, 1.0])
         .unwrap();
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     for method in Method::ALL {
         let config = SearchConfig {
             iterations: 8,
@@ -222,7 +222,7 @@ fn lr_action_needs_an_exploring_objective() {
             Rollout::completed(-p[0] * p[0], 1)
         }
     }
-    let eval = Evaluator::new(1).unwrap();
+    let eval = LocalEvaluator::new(1).unwrap();
     let mut search = Search::new(
         config(Method::LrAction, Seeding::Common),
         ParamSpace::unit(1),
@@ -247,14 +247,10 @@ fn diverged_and_terminated_rollouts_are_counted() {
                 1 => RolloutStatus::Terminated,
                 _ => RolloutStatus::Completed,
             };
-            Rollout {
-                episode_return: -p[0] * p[0],
-                status,
-                steps: 10,
-            }
+            Rollout::new(-p[0] * p[0], status, 10)
         }
     }
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     let config = SearchConfig {
         iterations: 5,
         episodes: 30,
@@ -386,7 +382,7 @@ fn config_keys_defaults_and_errors() {
     };
     assert_eq!(
         zero_eps.validate().unwrap_err().to_string(),
-        "search.eps must be > 0 (got 0)"
+        "key `search.eps` must be > 0 (got 0)"
     );
     let few = SearchConfig {
         method: Method::Regression,
@@ -397,7 +393,7 @@ fn config_keys_defaults_and_errors() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.starts_with("search.perturbations must be at least the parameter count 12"),
+        err.starts_with("key `search.perturbations` must be at least the parameter count 12"),
         "{err}"
     );
     let beta = SearchConfig {

@@ -45,7 +45,7 @@ fn study_reproduces_the_lectures_rates_on_the_lq_system() {
         seed: 4,
         ..StudyConfig::default()
     };
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     let report = run_study(&eval, &lq, &space, &theta, &config).unwrap();
     for r in &report.rows {
         eprintln!(
@@ -143,7 +143,7 @@ fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
         reference_episodes: 50,
         ..StudyConfig::default()
     };
-    let eval = Evaluator::new(2).unwrap();
+    let eval = LocalEvaluator::new(2).unwrap();
     let mut seen = 0;
     let report = run_study_with_progress(
         &eval,

@@ -4,6 +4,7 @@
 //! Lengths are in metres in the body's walking frame (x forward, y outwards from the body
 //! side of each leg, z up), relative to each leg's hip (its first joint's origin).
 
+use kestrel_sim::Policy;
 use kestrel_sim::quadruped::QuadrupedObservation;
 use kestrel_sim::urdf::{BodyFrame, Legs};
 use rapier3d::math::{Real, Vector};
@@ -11,7 +12,7 @@ use rapier3d::math::{Real, Vector};
 use crate::ik::LegIk;
 
 /// The names of the 12 parameters, in [`GaitLocus::to_array`] order.
-pub const PARAM_NAMES: [&str; 12] = [
+pub const GAIT_PARAM_NAMES: [&str; 12] = [
     "front_locus_height",
     "front_locus_x",
     "front_locus_y",
@@ -107,7 +108,7 @@ impl GaitLocus {
     /// until every target over a period is reachable within 0.5 mm. Without such a fit, the
     /// reachable-best one found.
     pub fn default_for(legs: &Legs) -> Self {
-        let length = leg_length(legs);
+        let length = legs.leg_length();
         let base = Self::default_for_leg_length(length);
         let mut best = (worst_ik_error(legs, &base, 40), base);
         for step_scale in [1.0, 0.8, 0.6] {
@@ -145,7 +146,7 @@ impl GaitLocus {
         Self::from_array(a)
     }
 
-    /// The parameters in [`PARAM_NAMES`] order.
+    /// The parameters in [`GAIT_PARAM_NAMES`] order.
     pub fn to_array(&self) -> [Real; 12] {
         [
             self.front_locus_height,
@@ -163,7 +164,7 @@ impl GaitLocus {
         ]
     }
 
-    /// From the parameters in [`PARAM_NAMES`] order.
+    /// From the parameters in [`GAIT_PARAM_NAMES`] order.
     pub fn from_array(a: [Real; 12]) -> Self {
         Self {
             front_locus_height: a[0],
@@ -187,7 +188,7 @@ impl GaitLocus {
         for (i, v) in a.iter().enumerate() {
             if !v.is_finite() {
                 return Err(GaitError {
-                    name: PARAM_NAMES[i],
+                    name: GAIT_PARAM_NAMES[i],
                     value: *v,
                     expected: "expected a finite number".into(),
                 });
@@ -196,7 +197,7 @@ impl GaitLocus {
         for i in [0, 3] {
             if a[i] < 0.0 {
                 return Err(GaitError {
-                    name: PARAM_NAMES[i],
+                    name: GAIT_PARAM_NAMES[i],
                     value: a[i],
                     expected: "expected a swing height >= 0".into(),
                 });
@@ -205,7 +206,7 @@ impl GaitLocus {
         for i in [8, 9, 10] {
             if a[i] <= 0.0 {
                 return Err(GaitError {
-                    name: PARAM_NAMES[i],
+                    name: GAIT_PARAM_NAMES[i],
                     value: a[i],
                     expected: "expected a positive value".into(),
                 });
@@ -213,7 +214,7 @@ impl GaitLocus {
         }
         if !(a[11] > 0.0 && a[11] < 1.0) {
             return Err(GaitError {
-                name: PARAM_NAMES[11],
+                name: GAIT_PARAM_NAMES[11],
                 value: a[11],
                 expected: "expected a duty factor strictly between 0 and 1".into(),
             });
@@ -222,7 +223,7 @@ impl GaitLocus {
     }
 
     /// Search bounds for a robot with legs `leg_length_m` long: `(lower, upper)`, in
-    /// [`PARAM_NAMES`] order. Swing heights keep a floor of about 1 cm (scaled) so a search
+    /// [`GAIT_PARAM_NAMES`] order. Swing heights keep a floor of about 1 cm (scaled) so a search
     /// cannot find a gait whose feet never lift and slide (aibo-gait.md).
     pub fn bounds(leg_length_m: Real) -> ([Real; 12], [Real; 12]) {
         let s = leg_length_m / AIBO_LEG_LENGTH_M;
@@ -255,6 +256,27 @@ impl GaitLocus {
             0.9,
         ];
         (lower, upper)
+    }
+
+    /// Each parameter's search scale for a robot with legs `leg_length_m` long: the unit of
+    /// perturbations and steps (metres for lengths, seconds for the period), the Aibo's
+    /// scaled by leg length (the period by its square root).
+    pub fn search_scale(leg_length_m: f64) -> [f64; 12] {
+        let s = leg_length_m / f64::from(AIBO_LEG_LENGTH_M);
+        [
+            0.004 * s,
+            0.008 * s,
+            0.004 * s,
+            0.004 * s,
+            0.008 * s,
+            0.004 * s,
+            0.008 * s,
+            0.05,
+            0.004 * s,
+            0.004 * s,
+            0.02 * s.sqrt(),
+            0.03,
+        ]
     }
 
     /// The foot target of one leg at phase `phase` in [0, 1) (0 = touch-down at the front of
@@ -305,15 +327,6 @@ pub fn worst_ik_error(legs: &Legs, locus: &GaitLocus, samples: usize) -> Real {
         let _ = c.targets(locus.period * i as Real / samples as Real);
     }
     c.worst_ik_error_m()
-}
-
-/// Mean straight-leg (q = 0) hip-to-foot distance of the legs.
-pub fn leg_length(legs: &Legs) -> Real {
-    legs.legs
-        .iter()
-        .map(|l| l.chain.foot_position([0.0; 3]).distance(l.chain.hip()))
-        .sum::<Real>()
-        / 4.0
 }
 
 /// A [`GaitLocus`] driving a particular robot: loci -> IK -> 12 joint targets.
@@ -413,13 +426,19 @@ impl GaitController {
         out
     }
 
-    /// Joint targets for an observation (open loop: only the time is used).
-    pub fn act(&mut self, obs: &QuadrupedObservation) -> [Real; 12] {
-        self.targets(obs.time)
-    }
-
     /// The largest IK error since the last reset, m: how far the loci leave the workspace.
     pub fn worst_ik_error_m(&self) -> Real {
         self.worst_error_m
+    }
+}
+
+/// The gait is open loop: only the observation's time is used.
+impl Policy<QuadrupedObservation, [Real; 12]> for GaitController {
+    fn reset(&mut self) {
+        GaitController::reset(self);
+    }
+
+    fn act(&mut self, obs: &QuadrupedObservation) -> [Real; 12] {
+        self.targets(obs.time)
     }
 }

@@ -10,10 +10,11 @@
 //! the helicopter back to level and facing north, `f_i` saturations (clip to a bound).
 //! Fixed trims are added, and each control is clipped to [-1, 1].
 
+use kestrel_config::KeyError;
+use kestrel_config::check::{positive, within};
+use kestrel_sim::Policy;
 use kestrel_sim::helicopter::{HoverAction, HoverObservation};
 use serde::{Deserialize, Serialize};
-
-use crate::policy::{Parameterised, Policy};
 
 /// The parameters' names, th1 to th12 in order.
 pub const HOVER_PARAM_NAMES: [&str; 12] = [
@@ -84,6 +85,21 @@ impl Default for HoverControllerConfig {
 }
 
 impl HoverControllerConfig {
+    /// Check the trims (in [-1, 1]) and saturation bounds (> 0); keys are relative to
+    /// `[policy]`.
+    pub fn validate(&self) -> Result<(), KeyError> {
+        for (key, v) in [
+            ("trim_collective", self.trim_collective),
+            ("trim_aileron", self.trim_aileron),
+            ("trim_elevator", self.trim_elevator),
+            ("trim_rudder", self.trim_rudder),
+        ] {
+            within(key, v, -1.0, 1.0)?;
+        }
+        positive("position_limit_m", self.position_limit_m)?;
+        positive("velocity_limit_m_s", self.velocity_limit_m_s)
+    }
+
     /// The trims in control order (aileron, elevator, rudder, collective).
     pub fn trims(&self) -> HoverAction {
         [
@@ -160,7 +176,12 @@ impl HoverController {
         ]
     }
 
-    /// The controls before clipping to [-1, 1].
+    /// The controls for `obs`, each clipped to [-1, 1].
+    pub fn action(&self, obs: &HoverObservation) -> HoverAction {
+        self.unclipped(obs).map(|u| u.clamp(-1.0, 1.0))
+    }
+
+    /// The controls before the clip to [-1, 1]: trims plus `theta_j * features_j`.
     pub fn unclipped(&self, obs: &HoverObservation) -> HoverAction {
         let mut out = self.config.trims();
         for ((theta, feature), control) in self
@@ -188,26 +209,9 @@ pub fn rotation_vector_to_level(q_xyz: [f64; 3]) -> [f64; 3] {
     q_xyz.map(|c| -c / s * angle)
 }
 
-impl Policy for HoverController {
-    type Observation = HoverObservation;
-    type Action = HoverAction;
-
-    fn act(&self, obs: &HoverObservation) -> HoverAction {
-        self.unclipped(obs).map(|u| u.clamp(-1.0, 1.0))
-    }
-}
-
-impl Parameterised for HoverController {
-    fn param_names(&self) -> &'static [&'static str] {
-        &HOVER_PARAM_NAMES
-    }
-
-    fn params(&self) -> &[f64] {
-        &self.params
-    }
-
-    fn set_params(&mut self, params: &[f64]) {
-        self.params.copy_from_slice(params);
+impl Policy<HoverObservation, HoverAction> for HoverController {
+    fn act(&mut self, obs: &HoverObservation) -> HoverAction {
+        self.action(obs)
     }
 }
 
@@ -255,7 +259,7 @@ mod tests {
                     -0.05 * (t * 0.1).sin(),
                 ],
             };
-            let (ours, theirs) = (c.act(&o), published_weak_baseline(&o));
+            let (ours, theirs) = (c.action(&o), published_weak_baseline(&o));
             for i in 0..4 {
                 // Only the small-angle approximation n = -2 q separates the two.
                 assert!(
@@ -284,13 +288,13 @@ mod tests {
         };
         // f1 clips the 20 m error at 10 m; the control is then clipped to 1.
         assert_eq!(c.features(&far)[0], 10.0);
-        assert_eq!(c.act(&far)[3], 1.0);
+        assert_eq!(c.action(&far)[3], 1.0);
         assert!((c.unclipped(&far)[3] - 10.23).abs() < 1e-12);
     }
 
     #[test]
     fn features_are_the_gradient_of_the_controls() {
-        let mut c = HoverController::weak_baseline();
+        let c = HoverController::weak_baseline();
         let o = HoverObservation {
             body_velocity: [0.1, -0.2, 0.3],
             body_position_error: [1.0, 2.0, -0.5],
@@ -302,8 +306,7 @@ mod tests {
         for j in 0..12 {
             let mut p = WEAK_BASELINE;
             p[j] += 1e-3;
-            c.set_params(&p);
-            let moved = c.unclipped(&o);
+            let moved = HoverController::new(p, c.config().clone()).unclipped(&o);
             let control = HOVER_PARAM_CONTROL[j];
             assert!(((moved[control] - base[control]) / 1e-3 - features[j]).abs() < 1e-9);
         }

@@ -3,19 +3,22 @@
 //! - [`HoverController`]: the lecture's 12-parameter helicopter hover controller.
 //! - [`GaitLocus`] and [`GaitController`]: Kohl & Stone's 12-parameter trot, with leg
 //!   inverse kinematics ([`LegIk`]) computed from whatever URDF is loaded.
-//! - [`Policy`] and [`Parameterised`]: what every controller implements.
+//!
+//! Both controllers implement [`Policy`] (kestrel-sim's, re-exported here), so either runs
+//! through [`kestrel_sim::run_episode`]. Each parameter list has its names
+//! ([`HOVER_PARAM_NAMES`], [`GAIT_PARAM_NAMES`]) and its search scale
+//! ([`HOVER_PARAM_SCALE`], [`GaitLocus::search_scale`]).
 
 #![warn(missing_docs)]
 
 pub mod gait;
 pub mod hover;
 pub mod ik;
-pub mod policy;
 
-pub use gait::{GaitController, GaitLocus, PARAM_NAMES};
+pub use gait::{GAIT_PARAM_NAMES, GaitController, GaitLocus};
 pub use hover::{
     HOVER_PARAM_CONTROL, HOVER_PARAM_NAMES, HOVER_PARAM_SCALE, HoverController,
     HoverControllerConfig, WEAK_BASELINE,
 };
 pub use ik::{IkSolution, LegIk};
-pub use policy::{Parameterised, Policy};
+pub use kestrel_sim::Policy;

@@ -2,7 +2,8 @@
 //! -- --ignored --nocapture`. They print speeds of hand-chosen gaits and rollout cost.
 
 use kestrel_policies::gait::{GaitController, GaitLocus};
-use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, run_episode};
+use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv};
+use kestrel_sim::run_episode;
 
 fn aibo() -> String {
     format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
@@ -12,7 +13,7 @@ fn walk(env: &mut QuadrupedEnv, locus: GaitLocus, seed: u64) -> (EpisodeMetrics,
     let legs = env.robot().legs.clone();
     let mut gait = GaitController::new(&legs, locus).unwrap();
     env.set_initial_joints(gait.starting_posture());
-    let m = run_episode(env, seed, |obs| gait.act(obs));
+    let m = run_episode(env, seed, &mut gait, &mut ()).outcome;
     (m, gait.worst_ik_error_m())
 }
 

@@ -1,10 +1,10 @@
 //! The loci's shape and the trot phasing.
 
-use kestrel_policies::gait::{GaitLocus, PARAM_NAMES};
+use kestrel_policies::gait::{GAIT_PARAM_NAMES, GaitLocus};
 
 #[test]
 fn twelve_named_parameters_round_trip() {
-    assert_eq!(PARAM_NAMES.len(), 12);
+    assert_eq!(GAIT_PARAM_NAMES.len(), 12);
     let g = GaitLocus::default();
     assert_eq!(GaitLocus::from_array(g.to_array()), g);
     g.validate().unwrap();
@@ -104,7 +104,7 @@ fn bounds_keep_a_minimum_step_height() {
         assert!(
             lo[i] <= d[i] && d[i] <= hi[i],
             "{}: {} not in [{}, {}]",
-            PARAM_NAMES[i],
+            GAIT_PARAM_NAMES[i],
             d[i],
             lo[i],
             hi[i]

@@ -1,7 +1,8 @@
 //! The default gait walking in simulation, on the project's Aibo and the corpus ERS-7.
 
 use kestrel_policies::gait::{GaitController, GaitLocus};
-use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, run_episode};
+use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv};
+use kestrel_sim::run_episode;
 
 fn aibo() -> String {
     format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
@@ -25,7 +26,7 @@ fn walk(
     let locus = locus.unwrap_or_else(|| GaitLocus::default_for(&legs));
     let mut gait = GaitController::new(&legs, locus).unwrap();
     env.set_initial_joints(gait.starting_posture());
-    let m = run_episode(&mut env, seed, |obs| gait.act(obs));
+    let m = run_episode(&mut env, seed, &mut gait, &mut ()).outcome;
     assert!(
         gait.worst_ik_error_m() < 0.002,
         "IK error {}",

@@ -1,20 +1,11 @@
 //! The weak baseline flown on the rapier helicopter reproduces the published figures.
 
-use kestrel_policies::{HoverController, Policy};
-use kestrel_sim::Env;
+use kestrel_policies::HoverController;
 use kestrel_sim::helicopter::{FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig};
+use kestrel_sim::{Env, run_episode};
 
 fn episode_return(env: &mut HoverEnv, controller: &HoverController, seed: u64) -> f64 {
-    let mut obs = env.reset(seed);
-    let mut total = 0.0;
-    loop {
-        let step = env.step(&controller.act(&obs));
-        total += step.reward;
-        obs = step.observation;
-        if step.terminated || step.truncated {
-            return total;
-        }
-    }
+    run_episode(env, seed, &mut controller.clone(), &mut ()).episode_return
 }
 
 #[test]

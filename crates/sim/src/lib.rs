@@ -4,12 +4,15 @@
 //! - [`quadruped`]: a URDF robot as a rapier multibody with servo-modelled PD motors, on flat
 //!   or rough ground.
 //! - [`urdf`]: URDF loading, validation, repair and leg discovery.
-//! - [`Env`]: the Gymnasium-like interface every task implements.
+//! - [`Env`], [`Policy`], [`Observer`] and [`run_episode`]: the Gymnasium-like protocol every
+//!   task implements and the one loop that runs an episode of it.
 //! - [`EnvPool`]: environments built once per worker and reused across rollouts.
+//! - [`seeding`]: one independent random stream per source of a scenario's randomness.
+//!
+//! Config sections validate to a [`KeyError`](kestrel_config::KeyError) naming the key.
 
 #![warn(missing_docs)]
 
-mod config_error;
 pub mod env;
 pub mod helicopter;
 mod pool;
@@ -18,6 +21,5 @@ pub mod seeding;
 pub mod terrain;
 pub mod urdf;
 
-pub use config_error::InvalidValue;
-pub use env::{Env, Step};
+pub use env::{Env, Episode, Observer, Policy, Step, run_episode};
 pub use pool::EnvPool;

@@ -11,15 +11,18 @@
 
 mod build;
 mod config;
+mod geometry;
 
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use kestrel_config::KeyError;
+use rand::RngExt;
 use rapier3d::prelude::*;
 
 pub use build::{BodyShapes, Servo};
-pub use config::{ConfigError, FallConfig, QuadrupedConfig, ServoConfig};
+pub use config::{FallConfig, QuadrupedConfig, ServoConfig};
+pub use geometry::walking_direction;
 
 use crate::env::{Env, Step};
+use crate::seeding::{Stream, scenario_rng};
 use crate::urdf::{self, LegPosition, Legs, LoadOptions, RobotModel, UrdfError};
 use build::{Handles, RobotSets};
 
@@ -29,9 +32,9 @@ pub enum QuadrupedError {
     /// The URDF is bad or not a usable quadruped.
     #[error(transparent)]
     Urdf(#[from] UrdfError),
-    /// A config value is out of range.
+    /// A config value is out of range (keys relative to the quadruped's section).
     #[error("quadruped config: {0}")]
-    Config(#[from] ConfigError),
+    Config(#[from] KeyError),
 }
 
 /// What the controller sees after each step. Fixed-size: no allocation per step.
@@ -80,6 +83,10 @@ pub struct EpisodeMetrics {
     pub saturation: Real,
 }
 
+/// The project's own Aibo (`assets/aibo.urdf`), built in so that benchmarks and examples run
+/// from any directory.
+pub const AIBO_URDF: &str = include_str!("../../../assets/aibo.urdf");
+
 /// A robot prepared for simulation: the model, its legs, servos and the loader's warnings.
 #[derive(Clone, Debug)]
 pub struct QuadrupedRobot {
@@ -104,6 +111,16 @@ impl QuadrupedRobot {
             recompute_inertia: config.recompute_inertia,
         };
         let model = urdf::load(path, &options)?;
+        Self::from_model(model, config)
+    }
+
+    /// The bundled Aibo ([`AIBO_URDF`]) under `config`'s loader options.
+    pub fn aibo(config: &QuadrupedConfig) -> Result<Self, QuadrupedError> {
+        let options = LoadOptions {
+            repair: config.repair,
+            recompute_inertia: config.recompute_inertia,
+        };
+        let model = urdf::load_str("assets/aibo.urdf", AIBO_URDF, &options)?;
         Self::from_model(model, config)
     }
 
@@ -265,12 +282,6 @@ impl QuadrupedEnv {
         self.initial_joints = q;
     }
 
-    /// Metrics of the episode, filled in when it ends (terminated or truncated); all zero
-    /// while it runs.
-    pub fn metrics(&self) -> EpisodeMetrics {
-        self.metrics
-    }
-
     /// Whether the episode has ended (terminated or truncated).
     pub fn is_done(&self) -> bool {
         self.done
@@ -290,7 +301,7 @@ impl QuadrupedEnv {
     /// the hips' position: a test hook for the fall rule.
     pub fn tilt_torso(&mut self, roll: Real, pitch: Real) {
         let f = self.robot.legs.frame;
-        let hips = self.hip_centre_local();
+        let hips = self.robot.legs.hip_centre();
         let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
             return;
         };
@@ -309,22 +320,12 @@ impl QuadrupedEnv {
         mb.update_rigid_bodies(&mut self.sets.bodies, true);
     }
 
-    fn hip_centre_local(&self) -> Vector {
-        self.robot
-            .legs
-            .legs
-            .iter()
-            .map(|l| l.chain.hip())
-            .fold(Vector::ZERO, |a, b| a + b)
-            * 0.25
-    }
-
     /// Torso state: hip centre in the world, body-frame rotation, roll, pitch.
     fn torso(&self) -> (Vector, Rotation, Real, Real) {
         let base = &self.sets.bodies[self.handles.base];
         let pose = *base.position();
         let f = self.robot.legs.frame;
-        let centre = pose.transform_point(self.hip_centre_local());
+        let centre = pose.transform_point(self.robot.legs.hip_centre());
         let fw = pose.rotation * f.forward;
         let lw = pose.rotation * f.left;
         let uw = pose.rotation * f.up;
@@ -530,6 +531,7 @@ impl QuadrupedEnv {
 impl Env for QuadrupedEnv {
     type Observation = QuadrupedObservation;
     type Action = [Real; 12];
+    type Outcome = EpisodeMetrics;
 
     fn reset(&mut self, seed: u64) -> QuadrupedObservation {
         self.sets.clone_from(&self.template);
@@ -539,7 +541,7 @@ impl Env for QuadrupedEnv {
         self.ccd = CCDSolver::new();
         self.pipeline = PhysicsPipeline::new();
 
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut rng = scenario_rng(seed, Stream::Friction);
         let [lo, hi] = self.config.friction;
         let friction = if hi > lo {
             rng.random_range(lo..=hi)
@@ -587,8 +589,7 @@ impl Env for QuadrupedEnv {
         self.acc = Accumulators::default();
         let (centre, rot, _, _) = self.torso();
         self.start = centre;
-        let fw = rot * Vector::X;
-        self.forward_world = Vector::new(fw.x, fw.y, 0.0).normalize_or(Vector::X);
+        self.forward_world = walking_direction(rot);
         self.metrics = EpisodeMetrics::default();
         self.observe()
     }
@@ -655,23 +656,11 @@ impl Env for QuadrupedEnv {
             truncated,
         }
     }
-}
 
-/// Run one episode from `seed` with a controller mapping observations to joint targets;
-/// returns its metrics.
-pub fn run_episode(
-    env: &mut QuadrupedEnv,
-    seed: u64,
-    mut controller: impl FnMut(&QuadrupedObservation) -> [Real; 12],
-) -> EpisodeMetrics {
-    let mut obs = env.reset(seed);
-    loop {
-        let action = controller(&obs);
-        let step = env.step(&action);
-        obs = step.observation;
-        if step.terminated || step.truncated {
-            return env.metrics();
-        }
+    /// The episode's metrics, filled in when it ends (terminated or truncated); all zero
+    /// while it runs.
+    fn outcome(&self) -> EpisodeMetrics {
+        self.metrics
     }
 }
 

@@ -3,11 +3,14 @@
 //! The world is z-up (as URDF); parry heightfields are y-up, so the heightfield collider is
 //! rotated a quarter turn about x.
 
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use kestrel_config::KeyError;
+use kestrel_config::check::{non_negative, positive, require};
+use rand::RngExt;
 use rapier3d::geometry::{Collider, ColliderBuilder, SharedShape};
 use rapier3d::math::{Pose, Real, Rotation, Vector};
 use rapier3d::parry::utils::Array2;
+
+use crate::seeding::{Stream, scenario_rng};
 
 /// What the robot walks on.
 #[derive(Clone, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
@@ -41,36 +44,34 @@ fn default_size() -> Real {
 }
 
 impl TerrainConfig {
-    /// Check the values; the error names the key.
-    pub fn validate(&self) -> Result<(), String> {
-        if let TerrainConfig::Rough {
+    /// Check the values; keys are relative to `[terrain]`.
+    pub fn validate(&self) -> Result<(), KeyError> {
+        let TerrainConfig::Rough {
             amplitude_m,
             cell_m,
             size_m,
         } = *self
-        {
-            if !(amplitude_m.is_finite() && amplitude_m >= 0.0) {
-                return Err(format!(
-                    "terrain.amplitude_m = {amplitude_m}: expected >= 0"
-                ));
-            }
-            if !(cell_m.is_finite() && cell_m > 0.0) {
-                return Err(format!("terrain.cell_m = {cell_m}: expected > 0"));
-            }
-            if !(size_m.is_finite() && size_m >= 2.0 * cell_m) {
-                return Err(format!(
-                    "terrain.size_m = {size_m}: expected at least two cells ({})",
+        else {
+            return Ok(());
+        };
+        non_negative("amplitude_m", amplitude_m)?;
+        positive("cell_m", cell_m)?;
+        require(
+            size_m.is_finite() && size_m >= 2.0 * cell_m,
+            "size_m",
+            || {
+                format!(
+                    "must be at least two cells, {} m (got {size_m})",
                     2.0 * cell_m
-                ));
-            }
-            if size_m / cell_m > 2000.0 {
-                return Err(format!(
-                    "terrain.size_m / terrain.cell_m = {}: expected at most 2000 cells a side",
-                    size_m / cell_m
-                ));
-            }
-        }
-        Ok(())
+                )
+            },
+        )?;
+        require(size_m / cell_m <= 2000.0, "size_m", || {
+            format!(
+                "must be at most 2000 cells of cell_m a side (got {})",
+                size_m / cell_m
+            )
+        })
     }
 
     /// The ground colliders for the scenario `seed`, with the given friction: a flat slab
@@ -91,7 +92,7 @@ impl TerrainConfig {
                 size_m,
             } => {
                 let n = (size_m / cell_m).round() as usize + 1;
-                let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7e44_a1b0_5eed_0001);
+                let mut rng = scenario_rng(seed, Stream::Terrain);
                 let mut heights = Array2::from_fn(n, n, |_, _| 0.0);
                 for i in 0..n {
                     for j in 0..n {

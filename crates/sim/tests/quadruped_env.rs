@@ -1,12 +1,21 @@
 //! The quadruped env on the project's Aibo: standing, damping, falls, divergence, config.
 
 use kestrel_sim::Env;
-use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, run_episode};
+use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation};
 use kestrel_sim::terrain::TerrainConfig;
 use kestrel_sim::urdf::ForwardAxis;
 
 fn aibo() -> String {
     format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// One episode of `policy` from `seed`, through the crate's episode loop.
+fn run_episode(
+    env: &mut QuadrupedEnv,
+    seed: u64,
+    mut policy: impl FnMut(&QuadrupedObservation) -> [f32; 12],
+) -> EpisodeMetrics {
+    kestrel_sim::run_episode(env, seed, &mut policy, &mut ()).outcome
 }
 
 fn env(config: QuadrupedConfig) -> QuadrupedEnv {
@@ -56,7 +65,7 @@ fn tipped_past_sixty_degrees_is_a_fall() {
             "roll {roll} pitch {pitch}: {:?}",
             s.observation
         );
-        assert!(e.metrics().fell);
+        assert!(e.outcome().fell);
     }
     // 30 degrees is not a fall.
     let mut e = env(QuadrupedConfig::default());

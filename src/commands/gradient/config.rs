@@ -4,14 +4,13 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use kestrel_config::file::resolve;
+use kestrel_config::{ConfigFile, ConfigKind, KeyError};
 use kestrel_optim::study::StudyConfig;
 use kestrel_policies::HoverControllerConfig;
 use kestrel_sim::helicopter::HoverEnvConfig;
+use kestrel_tasks::hover::{HoverConfig, HoverRobotSection};
 use serde::{Deserialize, Serialize};
-
-use crate::config::{RunConfig, Task, resolve};
-use crate::error::InputError;
-use crate::tasks::hover::{HoverRobotSection, HoverRunConfig, HoverTask, split_optim_error};
 
 /// A whole `kestrel gradient` config.
 ///
@@ -21,7 +20,7 @@ use crate::tasks::hover::{HoverRobotSection, HoverRunConfig, HoverTask, split_op
 #[serde(deny_unknown_fields)]
 pub struct GradientRunConfig {
     /// Must be `"gradient"`.
-    pub task: Task,
+    pub task: ConfigKind,
     /// The airframe.
     #[serde(default)]
     pub robot: HoverRobotSection,
@@ -43,33 +42,21 @@ pub struct GradientRunConfig {
 impl GradientRunConfig {
     /// The hover config with this config's task sections and `theta` as its initial point,
     /// so that hover's checks and task construction are reused rather than repeated.
-    fn as_hover(&self) -> HoverRunConfig {
-        HoverRunConfig {
-            task: Task::Hover,
+    pub fn as_hover(&self) -> HoverConfig {
+        HoverConfig {
             robot: self.robot.clone(),
             env: self.env.clone(),
             policy: self.policy.clone(),
             initial: self.theta.clone(),
-            search: Default::default(),
-            eval: Default::default(),
+            ..HoverConfig::default()
         }
-    }
-
-    /// The parameter vector to study at.
-    pub fn theta(&self) -> Vec<f64> {
-        self.as_hover().initial_params()
-    }
-
-    /// Builds the hover task, loading the URDF.
-    pub fn task_instance(&self) -> Result<HoverTask, InputError> {
-        self.as_hover().task_instance()
     }
 }
 
-impl RunConfig for GradientRunConfig {
-    const TASK: Task = Task::Gradient;
+impl ConfigFile for GradientRunConfig {
+    const KIND: ConfigKind = ConfigKind::Gradient;
 
-    fn task(&self) -> Task {
+    fn kind(&self) -> ConfigKind {
         self.task
     }
 
@@ -79,14 +66,14 @@ impl RunConfig for GradientRunConfig {
         }
     }
 
-    fn validate(&self) -> Result<(), (String, String)> {
-        self.as_hover().validate().map_err(|(key, expected)| {
+    fn validate(&self) -> Result<(), KeyError> {
+        self.as_hover().validate().map_err(|mut e| {
             // hover calls the point `initial`; here it is `theta`.
-            match key.strip_prefix("initial.") {
-                Some(name) => (format!("theta.{name}"), expected),
-                None => (key, expected),
+            if let Some(name) = e.key.strip_prefix("initial.") {
+                e.key = format!("theta.{name}");
             }
+            e
         })?;
-        self.gradient.validate().map_err(split_optim_error)
+        self.gradient.validate()
     }
 }

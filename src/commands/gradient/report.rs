@@ -6,6 +6,8 @@ use std::fmt::Write;
 use kestrel_optim::study::{StudyReport, StudyRow};
 use kestrel_optim::{Method, Seeding};
 
+use crate::plots::PlotError;
+
 /// The rows of `(method, seeding)`, in budget order.
 fn series(report: &StudyReport, method: Method, seeding: Seeding) -> Vec<&StudyRow> {
     report
@@ -143,19 +145,17 @@ fn colour(method: Method) -> plotters::style::RGBColor {
     }
 }
 
-/// The log-log plot of RMSE against N: one line per (estimator, seeding), the colour
-/// naming the estimator and the dash the seeding (solid fixed, dashed common, dotted
-/// independent), with the reference's error floor for scale.
-pub fn svg(report: &StudyReport) -> Result<String, String> {
-    use plotters::prelude::*;
-    let e = |e: &dyn std::fmt::Display| e.to_string();
-    let points = |rows: &[&StudyRow]| -> Vec<(f64, f64)> {
-        rows.iter()
-            .filter(|r| r.rmse > 0.0 && r.rmse.is_finite())
-            .map(|r| (r.n as f64, r.rmse))
-            .collect()
-    };
-    let all: Vec<(f64, f64)> = points(&report.rows.iter().collect::<Vec<_>>());
+/// The (N, RMSE) points a plot can show: positive, finite errors.
+fn plotted(rows: &[&StudyRow]) -> Vec<(f64, f64)> {
+    rows.iter()
+        .filter(|r| r.rmse > 0.0 && r.rmse.is_finite())
+        .map(|r| (r.n as f64, r.rmse))
+        .collect()
+}
+
+/// The log axes' ranges: every plotted point and the reference's error floor, padded.
+fn axis_ranges(report: &StudyReport) -> ((f64, f64), (f64, f64)) {
+    let all = plotted(&report.rows.iter().collect::<Vec<_>>());
     let floor = report.reference.error_floor;
     let (x_lo, x_hi) = all.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
         (lo.min(p.0), hi.max(p.0))
@@ -167,20 +167,31 @@ pub fn svg(report: &StudyReport) -> Result<String, String> {
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), y| {
             (lo.min(y), hi.max(y))
         });
-    let (x_lo, x_hi) = if x_lo.is_finite() && x_hi > x_lo {
+    let x = if x_lo.is_finite() && x_hi > x_lo {
         (x_lo / 1.2, x_hi * 1.2)
     } else {
         (1.0, 10.0)
     };
-    let (y_lo, y_hi) = if y_lo.is_finite() && y_hi > y_lo {
+    let y = if y_lo.is_finite() && y_hi > y_lo {
         (y_lo / 1.5, y_hi * 1.5)
     } else {
         (1e-3, 1.0)
     };
+    (x, y)
+}
+
+/// The log-log plot of RMSE against N: one line per (estimator, seeding), the colour
+/// naming the estimator and the dash the seeding (solid fixed, dashed common, dotted
+/// independent), with the reference's error floor for scale.
+pub fn svg(report: &StudyReport) -> Result<String, PlotError> {
+    use plotters::prelude::*;
+    let e = PlotError::of;
+    let ((x_lo, x_hi), (y_lo, y_hi)) = axis_ranges(report);
+    let floor = report.reference.error_floor;
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
+        root.fill(&WHITE).map_err(e)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
                 "kestrel gradient: RMSE against the reference vs rollouts per estimate",
@@ -190,39 +201,39 @@ pub fn svg(report: &StudyReport) -> Result<String, String> {
             .x_label_area_size(40)
             .y_label_area_size(80)
             .build_cartesian_2d((x_lo..x_hi).log_scale(), (y_lo..y_hi).log_scale())
-            .map_err(|x| e(&x))?;
+            .map_err(e)?;
         chart
             .configure_mesh()
             .x_desc("N, rollouts per estimate")
             .y_desc("RMSE (scale units), best eps per N")
             .draw()
-            .map_err(|x| e(&x))?;
+            .map_err(e)?;
         for (method, seeding) in pairs(report) {
-            let pts = points(&series(report, method, seeding));
+            let pts = plotted(&series(report, method, seeding));
             let style = ShapeStyle::from(colour(method)).stroke_width(2);
             let label = format!("{method} / {seeding}");
             let legend_style = style;
             let anno = match seeding {
                 Seeding::Fixed => chart
                     .draw_series(LineSeries::new(pts.clone(), style))
-                    .map_err(|x| e(&x))?,
+                    .map_err(e)?,
                 Seeding::Common => chart
                     .draw_series(DashedLineSeries::new(pts.clone(), 10, 6, style))
-                    .map_err(|x| e(&x))?,
+                    .map_err(e)?,
                 Seeding::Independent => chart
                     .draw_series(DashedLineSeries::new(pts.clone(), 3, 4, style))
-                    .map_err(|x| e(&x))?,
+                    .map_err(e)?,
             };
             anno.label(label)
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], legend_style));
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, style.filled())))
-                .map_err(|x| e(&x))?;
+                .map_err(e)?;
         }
         if floor > 0.0 {
             chart
                 .draw_series(LineSeries::new([(x_lo, floor), (x_hi, floor)], &BLACK))
-                .map_err(|x| e(&x))?
+                .map_err(e)?
                 .label("reference error floor")
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK));
         }
@@ -232,8 +243,8 @@ pub fn svg(report: &StudyReport) -> Result<String, String> {
             .border_style(BLACK)
             .position(SeriesLabelPosition::LowerLeft)
             .draw()
-            .map_err(|x| e(&x))?;
-        root.present().map_err(|x| e(&x))?;
+            .map_err(e)?;
+        root.present().map_err(e)?;
     }
     Ok(out)
 }

@@ -1,7 +1,6 @@
 //! Forward, central and least-squares ("generic points") finite differences.
 
 use super::{Context, Estimate};
-use crate::Objective;
 use crate::linalg::least_squares;
 use crate::seeding::Stream;
 use rand_distr::{Distribution, StandardNormal};
@@ -11,7 +10,7 @@ fn center_of(means: &[f64], scored: bool) -> Option<f64> {
 }
 
 /// Forward differences; where `theta + h` would leave the bounds, a backward difference.
-pub fn forward<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
+pub fn forward(ctx: &Context<'_>) -> Estimate {
     let n = ctx.theta.len();
     let mut points = ctx.theta.to_vec();
     let mut steps = vec![0.0; n];
@@ -45,7 +44,7 @@ pub fn forward<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
 }
 
 /// Central differences, each side clamped into the bounds.
-pub fn central<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
+pub fn central(ctx: &Context<'_>) -> Estimate {
     let n = ctx.theta.len();
     let mut points = ctx.theta.to_vec();
     let mut widths = vec![0.0; n];
@@ -80,7 +79,7 @@ pub fn central<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
 /// Least squares over `m` Gaussian perturbations of size `eps` (per coordinate, in scale
 /// units): random directions are "generic points" with probability 1, so the system has full
 /// rank once `m >= n`.
-pub fn regression<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
+pub fn regression(ctx: &Context<'_>) -> Estimate {
     let n = ctx.theta.len();
     let m = ctx.settings.perturbations;
     let mut rng = ctx.seeds.rng(Stream::Perturbation, ctx.iteration);

@@ -1,7 +1,6 @@
 //! Kohl & Stone's policy-gradient search (ICRA 2004), as `aibo-gait.md` describes it.
 
 use super::{Context, Estimate};
-use crate::Objective;
 use crate::seeding::Stream;
 use rand::RngExt;
 
@@ -12,7 +11,7 @@ use rand::RngExt;
 /// Returned as a gradient in natural units, `A_j / (2 eps scale_j)` (a central difference of
 /// group means), so the step rules apply unchanged; with the normalised rule the step is
 /// Kohl & Stone's `eta * A / |A|` in units of eps.
-pub fn estimate<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
+pub fn estimate(ctx: &Context<'_>) -> Estimate {
     let n = ctx.theta.len();
     let t = ctx.settings.perturbations;
     let mut rng = ctx.seeds.rng(Stream::Perturbation, ctx.iteration);

@@ -3,7 +3,7 @@
 
 use super::{Context, Estimate};
 use crate::seeding::Stream;
-use crate::{ExploreJob, ExploredRollout, ExploringObjective, Objective, Seeding};
+use crate::{ExploreJob, ExploredRollout, ExploringObjective, RolloutCounts, Seeding};
 use rand_distr::{Distribution, StandardNormal};
 
 /// Parameter-space likelihood ratio with antithetic pairs.
@@ -14,7 +14,7 @@ use rand_distr::{Distribution, StandardNormal};
 /// part of the two returns (the baseline) cancelled. For a quadratic U the smoothed and true
 /// gradients coincide. Perturbed points are clamped into the bounds, which biases the
 /// estimate for parameters within a few sigma of a bound.
-pub fn parameter<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
+pub fn parameter(ctx: &Context<'_>) -> Estimate {
     let n = ctx.theta.len();
     let pairs = ctx.settings.perturbations;
     let sigma = ctx.settings.sigma;
@@ -61,8 +61,8 @@ pub fn parameter<O: Objective + ?Sized>(ctx: &Context<'_, O>) -> Estimate {
 /// noise. Under `common` and `fixed` seeding a group is the explorations of one scenario, so
 /// the baseline also removes that scenario's difficulty; under `independent` all rollouts form
 /// one group. Episodes that end early contribute zero reward-to-go after their end.
-pub fn action<O: Objective + ?Sized>(
-    ctx: &Context<'_, O>,
+pub fn action(
+    ctx: &Context<'_>,
     objective: &dyn ExploringObjective,
     explored: &mut Vec<ExploredRollout>,
     reward_to_go: &mut Vec<Vec<f64>>,
@@ -80,9 +80,12 @@ pub fn action<O: Objective + ?Sized>(
             exploration_seed: exploration[idx],
         })
         .collect();
-    let mut counts = ctx
-        .eval
+    ctx.eval
         .explore(objective, ctx.theta, &jobs, ctx.settings.sigma, explored);
+    let mut counts = RolloutCounts::default();
+    for rollout in explored.iter() {
+        counts.record(rollout.status, rollout.steps() as u64);
+    }
     let center_return = if ctx.score_center {
         let e = ctx
             .eval

@@ -13,6 +13,7 @@ use crate::{
     Evaluator, ExploredRollout, Objective, OptimError, ParamSpace, RolloutCounts, SeedStreams,
     Seeding,
 };
+use kestrel_config::KeyError;
 use serde::{Deserialize, Serialize};
 
 /// A gradient estimator (the config's `search.method`).
@@ -142,47 +143,47 @@ impl EstimatorSettings {
     }
 
     /// Check the settings for an objective of `dim` parameters; errors name the config key.
-    pub fn validate(&self, dim: usize) -> Result<(), OptimError> {
+    pub fn validate(&self, dim: usize) -> Result<(), KeyError> {
         if dim == 0 {
-            return Err(OptimError::invalid(
+            return Err(KeyError::new(
                 "objective",
                 "must have at least one parameter",
             ));
         }
         if self.episodes == 0 {
-            return Err(OptimError::invalid("search.episodes", "must be at least 1"));
+            return Err(KeyError::new("search.episodes", "must be at least 1"));
         }
         let uses_eps = matches!(
             self.method,
             Method::Forward | Method::Central | Method::Regression | Method::KohlStone
         );
         if uses_eps && !(self.eps.is_finite() && self.eps > 0.0) {
-            return Err(OptimError::invalid(
+            return Err(KeyError::new(
                 "search.eps",
                 format!("must be > 0 (got {})", self.eps),
             ));
         }
         let uses_sigma = matches!(self.method, Method::LrAction | Method::LrParameter);
         if uses_sigma && !(self.sigma.is_finite() && self.sigma > 0.0) {
-            return Err(OptimError::invalid(
+            return Err(KeyError::new(
                 "search.sigma",
                 format!("must be > 0 (got {})", self.sigma),
             ));
         }
         let p = self.perturbations;
         match self.method {
-            Method::Regression if p < dim => Err(OptimError::invalid(
+            Method::Regression if p < dim => Err(KeyError::new(
                 "search.perturbations",
                 format!("must be at least the parameter count {dim} for regression (got {p})"),
             )),
-            Method::LrAction if p < 2 => Err(OptimError::invalid(
+            Method::LrAction if p < 2 => Err(KeyError::new(
                 "search.perturbations",
                 format!(
                     "must be at least 2 for lr-action (explorations per scenario, for the \
                      leave-one-out baseline; got {p})"
                 ),
             )),
-            Method::LrParameter | Method::KohlStone if p < 1 => Err(OptimError::invalid(
+            Method::LrParameter | Method::KohlStone if p < 1 => Err(KeyError::new(
                 "search.perturbations",
                 format!("must be at least 1 for {} (got {p})", self.method),
             )),
@@ -218,7 +219,7 @@ pub struct Estimate {
 /// let space = ParamSpace::unit(2);
 /// let settings = EstimatorSettings::new(Method::Central, Seeding::Fixed, 1, 0.01, 0.1, 2);
 /// let mut estimator = Estimator::new(settings);
-/// let eval = Evaluator::new(1).unwrap();
+/// let eval = LocalEvaluator::new(1).unwrap();
 /// let est = estimator
 ///     .estimate(&eval, &objective, &space, &[0.0, 0.0], &SeedStreams::new(1), 0, false)
 ///     .unwrap();
@@ -233,9 +234,9 @@ pub struct Estimator {
 }
 
 /// What every estimator is given for one estimate.
-pub(crate) struct Context<'a, O: ?Sized> {
-    pub eval: &'a Evaluator,
-    pub objective: &'a O,
+pub(crate) struct Context<'a> {
+    pub eval: &'a dyn Evaluator,
+    pub objective: &'a dyn Objective,
     pub space: &'a ParamSpace,
     pub theta: &'a [f64],
     pub seeds: &'a SeedStreams,
@@ -244,7 +245,7 @@ pub(crate) struct Context<'a, O: ?Sized> {
     pub score_center: bool,
 }
 
-impl<O: Objective + ?Sized> Context<'_, O> {
+impl Context<'_> {
     /// Mean return of each point of `points` (row-major, point 0 = theta) on the iteration's
     /// scenarios; point 0 is only run when `need_center` or the center is to be scored.
     pub fn point_means(&self, points: &[f64], need_center: bool) -> (Vec<f64>, RolloutCounts) {
@@ -258,7 +259,7 @@ impl<O: Objective + ?Sized> Context<'_, O> {
         );
         let run_center = need_center || self.score_center;
         self.eval
-            .point_means(self.objective, points, n_points, |p| {
+            .point_means(self.objective, points, n_points, &|p| {
                 if p == 0 && !run_center {
                     &[]
                 } else {
@@ -299,10 +300,10 @@ impl Estimator {
     /// streams `seeds`. With `score_center`, theta is also scored on the iteration's
     /// scenarios (`Estimate::center_return`).
     #[allow(clippy::too_many_arguments)]
-    pub fn estimate<O: Objective + ?Sized>(
+    pub fn estimate(
         &mut self,
-        eval: &Evaluator,
-        objective: &O,
+        eval: &dyn Evaluator,
+        objective: &dyn Objective,
         space: &ParamSpace,
         theta: &[f64],
         seeds: &SeedStreams,

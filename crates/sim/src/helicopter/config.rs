@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config_error::{InvalidValue, finite, non_negative, positive};
+use kestrel_config::KeyError;
+use kestrel_config::check::{finite, non_negative, positive};
 
 /// Everything that defines the hover environment except the airframe's URDF.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,13 +64,13 @@ impl HoverEnvConfig {
     }
 
     /// Checks every value is usable; keys are relative to this section.
-    pub fn validate(&self) -> Result<(), InvalidValue> {
+    pub fn validate(&self) -> Result<(), KeyError> {
         positive("control_period_s", self.control_period_s)?;
         if self.substeps == 0 {
-            return Err(InvalidValue::new("substeps", "an integer >= 1"));
+            return Err(KeyError::new("substeps", "must be an integer >= 1"));
         }
         if self.episode_steps == 0 {
-            return Err(InvalidValue::new("episode_steps", "an integer >= 1"));
+            return Err(KeyError::new("episode_steps", "must be an integer >= 1"));
         }
         for (key, values) in [
             ("target_m", self.target_m),
@@ -160,7 +161,7 @@ impl Default for XCellModel {
 }
 
 impl XCellModel {
-    fn validate(&self) -> Result<(), InvalidValue> {
+    fn validate(&self) -> Result<(), KeyError> {
         for (key, v) in [
             ("u_drag", self.u_drag),
             ("v_drag", self.v_drag),
@@ -242,12 +243,12 @@ impl Default for GustConfig {
 }
 
 impl GustConfig {
-    fn validate(&self) -> Result<(), InvalidValue> {
+    fn validate(&self) -> Result<(), KeyError> {
         non_negative("scale", self.scale)?;
         if !(0.0..1.0).contains(&self.ar_coefficient) {
-            return Err(InvalidValue::new(
+            return Err(KeyError::new(
                 "ar_coefficient",
-                format!("a number in [0, 1) (got {})", self.ar_coefficient),
+                format!("must be a number in [0, 1) (got {})", self.ar_coefficient),
             ));
         }
         non_negative("innovation_gain", self.innovation_gain)?;
@@ -295,7 +296,7 @@ impl Default for WindConfig {
 }
 
 impl WindConfig {
-    fn validate(&self) -> Result<(), InvalidValue> {
+    fn validate(&self) -> Result<(), KeyError> {
         non_negative("max_speed_m_s", self.max_speed_m_s)?;
         non_negative("max_frequency_hz", self.max_frequency_hz)
     }
@@ -331,14 +332,14 @@ impl Default for CrashConfig {
 }
 
 impl CrashConfig {
-    fn validate(&self) -> Result<(), InvalidValue> {
+    fn validate(&self) -> Result<(), KeyError> {
         positive("max_position_m", self.max_position_m)?;
         positive("max_velocity_m_s", self.max_velocity_m_s)?;
         positive("max_rate_rad_s", self.max_rate_rad_s)?;
         if !(self.max_tilt_deg > 0.0 && self.max_tilt_deg < 180.0) {
-            return Err(InvalidValue::new(
+            return Err(KeyError::new(
                 "max_tilt_deg",
-                format!("a number in (0, 180) (got {})", self.max_tilt_deg),
+                format!("must be a number in (0, 180) (got {})", self.max_tilt_deg),
             ));
         }
         Ok(())

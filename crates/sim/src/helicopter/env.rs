@@ -8,18 +8,30 @@ use super::config::{HoverEnvConfig, Integrator};
 use super::disturbance::{Gusts, Wind};
 use super::flight::{FlightState, HoverObservation};
 use super::world::{HeliWorld, PhysicsPath};
-use crate::config_error::InvalidValue;
 use crate::env::{Env, Step};
+use kestrel_config::KeyError;
 
 /// How the current episode stands.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FlightStatus {
     /// Still flying.
+    #[default]
     Flying,
     /// Broke the crash rule.
     Crashed,
     /// The simulation produced a non-finite state.
     Diverged,
+}
+
+/// What one hover episode measured: [`HoverEnv`]'s [`Env::Outcome`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HoverOutcome {
+    /// How the episode ended (or stands).
+    pub status: FlightStatus,
+    /// Control steps flown without breaking the crash rule.
+    pub flown_steps: u32,
+    /// Sum over the flown steps of the squared position error at the step's end, m^2.
+    pub sum_squared_position_m2: f64,
 }
 
 /// Controls in the published order: aileron, elevator, rudder, collective, each in [-1, 1].
@@ -55,7 +67,7 @@ pub struct HoverEnv {
     wind: Wind,
     steps_done: u32,
     pipeline_substeps: u32,
-    status: FlightStatus,
+    outcome: HoverOutcome,
 }
 
 impl HoverEnv {
@@ -63,7 +75,7 @@ impl HoverEnv {
     ///
     /// The rapier world is built here, once; [`reset`](Env::reset) restores it, so one
     /// environment can fly any number of episodes, each as if in a fresh world.
-    pub fn new(body: &HelicopterBody, config: HoverEnvConfig) -> Result<Self, InvalidValue> {
+    pub fn new(body: &HelicopterBody, config: HoverEnvConfig) -> Result<Self, KeyError> {
         config.validate()?;
         let ground_z = config.target_m[2] + config.ground_depth_m;
         let world = HeliWorld::new(
@@ -74,10 +86,10 @@ impl HoverEnv {
         );
         let start_z = config.target_m[2] + config.start_offset_m[2];
         if start_z + f64::from(world.reach_m()) >= ground_z {
-            return Err(InvalidValue::new(
+            return Err(KeyError::new(
                 "ground_depth_m",
                 format!(
-                    "deep enough that the helicopter starts above the ground (its shapes reach \
+                    "must be deep enough that the helicopter starts above the ground (its shapes reach \
                      {:.2} m from its centre of mass; got {} m below the target, start \
                      {} m below it)",
                     world.reach_m(),
@@ -99,7 +111,7 @@ impl HoverEnv {
             wind: Wind::Still,
             steps_done: 0,
             pipeline_substeps: 0,
-            status: FlightStatus::Flying,
+            outcome: HoverOutcome::default(),
         };
         env.reset(0);
         Ok(env)
@@ -123,7 +135,7 @@ impl HoverEnv {
 
     /// How the current episode stands.
     pub fn status(&self) -> FlightStatus {
-        self.status
+        self.outcome.status
     }
 
     /// Control steps taken in this episode.
@@ -209,6 +221,7 @@ impl HoverEnv {
 impl Env for HoverEnv {
     type Observation = HoverObservation;
     type Action = HoverAction;
+    type Outcome = HoverOutcome;
 
     fn reset(&mut self, seed: u64) -> HoverObservation {
         let pose = self.start_pose();
@@ -217,13 +230,14 @@ impl Env for HoverEnv {
         self.gusts = Gusts::new(seed);
         self.wind = Wind::sample(&self.config.wind, seed);
         self.steps_done = 0;
-        self.status = FlightStatus::Flying;
+        self.outcome = HoverOutcome::default();
         self.state().observe()
     }
 
     fn step(&mut self, action: &HoverAction) -> Step<HoverObservation> {
         assert!(
-            self.status == FlightStatus::Flying && self.steps_done < self.config.episode_steps,
+            self.outcome.status == FlightStatus::Flying
+                && self.steps_done < self.config.episode_steps,
             "step() called on a finished episode; call reset() first"
         );
         let remaining = self.config.episode_steps - self.steps_done;
@@ -248,6 +262,8 @@ impl Env for HoverEnv {
                 return self.end(FlightStatus::Crashed, remaining);
             }
         }
+        self.outcome.flown_steps += 1;
+        self.outcome.sum_squared_position_m2 += state.position_error.norm_squared();
         Step {
             observation: state.observe(),
             reward: state.reward(),
@@ -255,12 +271,16 @@ impl Env for HoverEnv {
             truncated: self.steps_done == self.config.episode_steps,
         }
     }
+
+    fn outcome(&self) -> HoverOutcome {
+        self.outcome
+    }
 }
 
 impl HoverEnv {
     /// Ends the episode: the crash penalty for every step left, this one included.
     fn end(&mut self, status: FlightStatus, remaining: u32) -> Step<HoverObservation> {
-        self.status = status;
+        self.outcome.status = status;
         let state = self.state();
         let observation = if state.is_finite() {
             state.observe()

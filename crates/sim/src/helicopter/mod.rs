@@ -12,6 +12,6 @@ pub use config::{
     CrashConfig, GustConfig, HoverEnvConfig, Integrator, WindConfig, WindKind, XCellModel,
 };
 pub use disturbance::{Gusts, Wind};
-pub use env::{FlightStatus, HoverAction, HoverEnv};
+pub use env::{FlightStatus, HoverAction, HoverEnv, HoverOutcome};
 pub use flight::{FlightState, HoverObservation};
 pub use world::PhysicsPath;

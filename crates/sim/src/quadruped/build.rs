@@ -164,12 +164,7 @@ pub(crate) fn servos(
         limits: [0.0; 2],
     }; 12];
     let mass = model.mass();
-    let leg_len = legs
-        .legs
-        .iter()
-        .map(|l| l.chain.foot_position([0.0; 3]).distance(l.chain.hip()))
-        .sum::<Real>()
-        / 4.0;
+    let leg_len = legs.leg_length();
     let effort_ref = 1.2 * (mass * leg_len) / (1.51 * 0.1301);
     let velocity_ref = 6.0 * (0.1301 / leg_len.max(0.01)).sqrt();
     let replace = config.servo.replace_placeholders;
@@ -284,11 +279,7 @@ pub(crate) fn build_sets(
         .iter()
         .map(|h| h.dot(up))
         .fold(Real::INFINITY, Real::min);
-    let leg_len = legs
-        .legs
-        .iter()
-        .map(|l| l.chain.foot_position([0.0; 3]).distance(l.chain.hip()))
-        .fold(0.0, Real::max);
+    let leg_len = legs.longest_leg();
     let mut base_shapes = 0;
     for (l, p) in &base_members {
         for s in &model.links[*l].shapes {
@@ -324,7 +315,7 @@ pub(crate) fn build_sets(
     if base_shapes == 0 {
         // Fall back on a slab spanning the hips, so a fallen robot still lands on something.
         let f = legs.frame;
-        let centre = hips.iter().fold(Vector::ZERO, |a, b| a + *b) * 0.25;
+        let centre = legs.hip_centre();
         let half_len = hips
             .iter()
             .map(|h| (*h - centre).dot(f.forward).abs())

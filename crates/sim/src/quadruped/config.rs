@@ -1,5 +1,7 @@
 //! [`QuadrupedConfig`]: every simulator setting of the quadruped task, with defaults.
 
+use kestrel_config::KeyError;
+use kestrel_config::check::{non_negative, positive, require};
 use rapier3d::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +26,22 @@ pub struct ServoConfig {
     /// that eats the whole torque) by an Aibo-class servo scaled to the robot, with a warning.
     /// Off: such values are refused (or, for damping, kept with a warning).
     pub replace_placeholders: bool,
+}
+
+impl ServoConfig {
+    /// Check the overrides; keys are relative to `[servo]`.
+    pub fn validate(&self) -> Result<(), KeyError> {
+        if let Some(v) = self.effort_nm {
+            positive("effort_nm", v)?;
+        }
+        if let Some(v) = self.velocity_rad_s {
+            positive("velocity_rad_s", v)?;
+        }
+        if let Some(v) = self.damping_nms {
+            non_negative("damping_nms", v)?;
+        }
+        Ok(())
+    }
 }
 
 impl Default for ServoConfig {
@@ -113,97 +131,42 @@ impl Default for QuadrupedConfig {
     }
 }
 
-/// A config value out of range: the dotted key and what was expected.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{key}: {message}")]
-pub struct ConfigError {
-    /// Dotted path of the key, e.g. `fall.max_tilt_deg`.
-    pub key: String,
-    /// What is wrong and what was expected.
-    pub message: String,
-}
-
-fn check(ok: bool, key: &str, message: String) -> Result<(), ConfigError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(ConfigError {
-            key: key.to_string(),
-            message,
-        })
-    }
-}
-
-fn positive(key: &str, v: Real) -> Result<(), ConfigError> {
-    check(
-        v.is_finite() && v > 0.0,
-        key,
-        format!("{v}: expected a positive number"),
-    )
-}
-
-fn non_negative(key: &str, v: Real) -> Result<(), ConfigError> {
-    check(
-        v.is_finite() && v >= 0.0,
-        key,
-        format!("{v}: expected a number >= 0"),
-    )
-}
-
 impl QuadrupedConfig {
     /// Check every value; the error names the key.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), KeyError> {
         positive("dt", self.dt)?;
-        check(
-            self.dt <= 0.02,
-            "dt",
-            format!("{}: expected at most 0.02 s", self.dt),
-        )?;
-        check(
+        require(self.dt <= 0.02, "dt", || {
+            format!("must be at most 0.02 s (got {})", self.dt)
+        })?;
+        require(
             (1..=64).contains(&self.solver_iterations),
             "solver_iterations",
-            format!("{}: expected 1 to 64", self.solver_iterations),
+            || format!("must be 1 to 64 (got {})", self.solver_iterations),
         )?;
-        check(
+        require(
             (1..=100).contains(&self.control_substeps),
             "control_substeps",
-            format!("{}: expected 1 to 100", self.control_substeps),
+            || format!("must be 1 to 100 (got {})", self.control_substeps),
         )?;
         positive("kp", self.kp)?;
         non_negative("kd", self.kd)?;
         non_negative("armature", self.armature)?;
-        if let Some(v) = self.servo.effort_nm {
-            positive("servo.effort_nm", v)?;
-        }
-        if let Some(v) = self.servo.velocity_rad_s {
-            positive("servo.velocity_rad_s", v)?;
-        }
-        if let Some(v) = self.servo.damping_nms {
-            non_negative("servo.damping_nms", v)?;
-        }
-        self.terrain.validate().map_err(|m| {
-            let (key, message) = m.split_once(" = ").unwrap_or(("terrain", m.as_str()));
-            ConfigError {
-                key: key.to_string(),
-                message: message.to_string(),
-            }
-        })?;
+        self.servo.validate().map_err(|e| e.within("servo"))?;
+        self.terrain.validate().map_err(|e| e.within("terrain"))?;
         let [lo, hi] = self.friction;
-        check(
+        require(
             lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi,
             "friction",
-            format!("[{lo}, {hi}]: expected 0 < low <= high"),
+            || format!("must be [low, high] with 0 < low <= high (got [{lo}, {hi}])"),
         )?;
         positive("episode_s", self.episode_s)?;
-        check(
-            self.fall.max_tilt_deg.is_finite()
-                && self.fall.max_tilt_deg > 0.0
-                && self.fall.max_tilt_deg <= 180.0,
+        let tilt = self.fall.max_tilt_deg;
+        require(
+            tilt.is_finite() && tilt > 0.0 && tilt <= 180.0,
             "fall.max_tilt_deg",
-            format!("{}: expected 0 < value <= 180", self.fall.max_tilt_deg),
+            || format!("must be in (0, 180] (got {tilt})"),
         )?;
-        non_negative("fall.min_height_m", self.fall.min_height_m)?;
-        Ok(())
+        non_negative("fall.min_height_m", self.fall.min_height_m)
     }
 
     /// Seconds of simulated time per control step.

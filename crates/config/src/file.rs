@@ -1,48 +1,58 @@
-//! Config files: TOML read, overridden with `--set KEY=VALUE`, checked, and turned into one
-//! validated struct per command.
+//! Config files: TOML read, overridden with dotted `KEY=VALUE` pairs, checked, and turned
+//! into one validated struct.
 //!
 //! Errors name the file, the dotted key (with line and column where the file gives them)
 //! and what was expected. Relative paths inside a config file are relative to that file's
-//! directory; relative paths given with `--set` are relative to the current directory.
+//! directory; relative paths given as overrides are relative to the current directory.
 
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use crate::error::InputError;
+use crate::{ConfigError, KeyError};
 
-/// Which job a config file is for: its top-level `task` key.
+/// What a config file is for: its top-level `task` key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Task {
-    /// `kestrel hover`
+pub enum ConfigKind {
+    /// A hover search (`kestrel hover`).
     Hover,
-    /// `kestrel gait`
+    /// A gait search (`kestrel gait`).
     Gait,
-    /// `kestrel gradient`
+    /// An estimator study (`kestrel gradient`).
     Gradient,
 }
 
-impl Task {
-    /// The task's name as written in configs and on the command line.
+impl ConfigKind {
+    /// The name as written in configs and on the command line.
     pub fn name(self) -> &'static str {
         match self {
-            Task::Hover => "hover",
-            Task::Gait => "gait",
-            Task::Gradient => "gradient",
+            ConfigKind::Hover => "hover",
+            ConfigKind::Gait => "gait",
+            ConfigKind::Gradient => "gradient",
         }
     }
 }
 
-/// One `--set KEY=VALUE`.
+/// One `KEY=VALUE` override (the CLI's `--set`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
     /// Dotted key, e.g. `search.iterations`.
     pub key: String,
     /// The value: parsed as TOML, or taken as a string when it is not valid TOML
-    /// (so `--set robot.urdf=../x.urdf` needs no quotes).
+    /// (so `robot.urdf=../x.urdf` needs no quotes).
     pub value: toml::Value,
+}
+
+impl Override {
+    /// An override of `key` with a value already parsed.
+    pub fn new(key: impl Into<String>, value: toml::Value) -> Self {
+        Self {
+            key: key.into(),
+            value,
+        }
+    }
 }
 
 impl std::str::FromStr for Override {
@@ -53,14 +63,7 @@ impl std::str::FromStr for Override {
             .split_once('=')
             .ok_or_else(|| format!("`{s}` is not KEY=VALUE"))?;
         let key = key.trim();
-        let valid_key = !key.is_empty()
-            && key.split('.').all(|part| {
-                !part.is_empty()
-                    && part
-                        .chars()
-                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-            });
-        if !valid_key {
+        if !is_dotted_key(key) {
             return Err(format!(
                 "`{key}` is not a dotted config key (like search.iterations)"
             ));
@@ -71,27 +74,41 @@ impl std::str::FromStr for Override {
             .ok()
             .and_then(|mut t| t.remove("v"))
             .unwrap_or_else(|| toml::Value::String(raw.to_owned()));
-        Ok(Self {
-            key: key.to_owned(),
-            value,
-        })
+        Ok(Self::new(key, value))
     }
 }
 
-/// What a command's config does after parsing: resolve its paths and check its values.
-pub trait RunConfig: DeserializeOwned + Serialize {
-    /// The task this config type is for.
-    const TASK: Task;
+/// Whether `key` is `part(.part)*` of letters, digits, `_` and `-`.
+fn is_dotted_key(key: &str) -> bool {
+    !key.is_empty()
+        && key.split('.').all(|part| {
+            !part.is_empty()
+                && part
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        })
+}
+
+/// What a config type does after parsing: resolve its paths and check its values.
+pub trait ConfigFile: DeserializeOwned + Serialize {
+    /// What this config type is for.
+    const KIND: ConfigKind;
 
     /// The config's `task` key.
-    fn task(&self) -> Task;
+    fn kind(&self) -> ConfigKind;
 
     /// Makes relative paths absolute: `base` is the config file's directory; paths whose
-    /// key `is_overridden` came from `--set` and stay relative to the current directory.
-    fn resolve_paths(&mut self, base: &Path, is_overridden: &dyn Fn(&str) -> bool);
+    /// key `is_overridden` came from an override and stay relative to the current directory.
+    fn resolve_paths(&mut self, _base: &Path, _is_overridden: &dyn Fn(&str) -> bool) {}
 
     /// Checks every value, naming the key of the first bad one.
-    fn validate(&self) -> Result<(), (String, String)>;
+    fn validate(&self) -> Result<(), KeyError>;
+
+    /// Files the config names, by dotted key (a URDF): checked to exist before a run starts
+    /// and fingerprinted by its checkpoint.
+    fn input_files(&self) -> Vec<(String, PathBuf)> {
+        Vec::new()
+    }
 }
 
 /// Resolves `path` (from config key `key`) against `base`, or against the current directory
@@ -109,24 +126,26 @@ pub fn resolve(path: &mut PathBuf, key: &str, base: &Path, is_overridden: &dyn F
 }
 
 /// Reads the top-level `task` of the config at `path`.
-pub fn peek_task(path: &Path) -> Result<Task, InputError> {
+pub fn peek_kind(path: &Path) -> Result<ConfigKind, ConfigError> {
     #[derive(Deserialize)]
     struct Peek {
-        task: Option<Task>,
+        task: Option<ConfigKind>,
     }
     let text = read(path)?;
     let peek: Peek = deserialize(path, &text)?;
     peek.task.ok_or_else(|| {
-        InputError::new(format!(
+        ConfigError::Syntax(format!(
             "{}: missing top-level key `task` (expected \"hover\", \"gait\" or \"gradient\")",
             path.display()
         ))
     })
 }
 
-fn read(path: &Path) -> Result<String, InputError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| InputError::new(format!("{}: cannot read config: {e}", path.display())))
+fn read(path: &Path) -> Result<String, ConfigError> {
+    std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        path: path.to_owned(),
+        source,
+    })
 }
 
 /// Line and column (1-based) of byte `offset` in `text`.
@@ -137,7 +156,7 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, InputError> {
+fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, ConfigError> {
     let file = path.display();
     let located = |e: &toml::de::Error| match e.span() {
         Some(span) => {
@@ -146,12 +165,13 @@ fn deserialize<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, InputE
         }
         None => file.to_string(),
     };
-    let deserializer = toml::de::Deserializer::parse(text)
-        .map_err(|e| InputError::new(format!("{}: invalid TOML: {}", located(&e), e.message())))?;
+    let deserializer = toml::de::Deserializer::parse(text).map_err(|e| {
+        ConfigError::Syntax(format!("{}: invalid TOML: {}", located(&e), e.message()))
+    })?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
         let inner = e.into_inner();
-        InputError::new(format!(
+        ConfigError::Syntax(format!(
             "{}: {}{}",
             located(&inner),
             key_prefix(&key),
@@ -188,9 +208,9 @@ fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(),
     unreachable!("split always yields at least one part")
 }
 
-/// Where a loaded config came from: its file's text and the keys `--set` replaced, so that
-/// a mistake found after loading (a URDF that does not exist, a run that cannot resume) can
-/// be reported at its line and column too.
+/// Where a loaded config came from: its file's text and the keys the overrides replaced, so
+/// that a mistake found after loading (a URDF that does not exist, a run that cannot
+/// resume) can be reported at its line and column too.
 #[derive(Clone, Debug)]
 pub struct ConfigSource {
     path: PathBuf,
@@ -205,7 +225,7 @@ impl ConfigSource {
     }
 
     /// Whether `key` (dotted, possibly with `[i]` indices) was set, or lies inside a table
-    /// set, by `--set`.
+    /// set, by an override.
     pub fn is_overridden(&self, key: &str) -> bool {
         self.overridden.iter().any(|o| covers(o, key))
     }
@@ -225,9 +245,15 @@ impl ConfigSource {
         }
     }
 
-    /// The input error for `key`: `ORIGIN: key `KEY` EXPECTED`.
-    pub fn error(&self, key: &str, expected: &str) -> InputError {
-        InputError::new(format!("{}: key `{key}` {expected}", self.origin(key)))
+    /// The error for `key`, located: `ORIGIN: key `KEY` EXPECTED`.
+    pub fn error(&self, key: &str, expected: impl Into<String>) -> KeyError {
+        self.locate(KeyError::new(key, expected))
+    }
+
+    /// `e` located at its key's origin.
+    pub fn locate(&self, e: KeyError) -> KeyError {
+        let origin = self.origin(&e.key);
+        e.at(origin)
     }
 }
 
@@ -274,68 +300,73 @@ fn locate(text: &str, key: &str) -> Option<usize> {
 }
 
 /// Loads the config of type `T` from `path` with `overrides` applied, resolved and
-/// validated.
-pub fn load<T: RunConfig>(path: &Path, overrides: &[Override]) -> Result<T, InputError> {
-    load_with_source(path, overrides).map(|(config, _)| config)
-}
-
-/// [`load`], also returning the [`ConfigSource`] for locating later errors.
-pub fn load_with_source<T: RunConfig>(
+/// validated, with the [`ConfigSource`] for locating later errors.
+pub fn load<T: ConfigFile>(
     path: &Path,
     overrides: &[Override],
-) -> Result<(T, ConfigSource), InputError> {
+) -> Result<(T, ConfigSource), ConfigError> {
     let text = read(path)?;
-    let file = path.display();
     // Parse the file alone first: its mistakes get line and column.
     let mut config: T = deserialize(path, &text)?;
     if !overrides.is_empty() {
-        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            InputError::new(format!("{file}: invalid TOML: {}", e.message()))
-        })?;
-        for o in overrides {
-            set_key(&mut table, &o.key, o.value.clone())
-                .map_err(|m| InputError::new(format!("--set {}: {m}", o.key)))?;
-        }
-        config = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-            let key = e.path().to_string();
-            // The override may name the key, a table above it, or a key below it
-            // (`--set search.eps.x=1` makes `search.eps` a table).
-            let by_override = overrides
-                .iter()
-                .any(|o| covers(&o.key, &key) || covers(&key, &o.key));
-            let origin = if by_override {
-                format!("--set {key}")
-            } else {
-                format!("{file} (with --set overrides): {}", key_prefix(&key))
-            };
-            InputError::new(format!(
-                "{}: {}",
-                origin.trim_end_matches([':', ' ']),
-                e.into_inner().message()
-            ))
-        })?;
+        config = apply_overrides(path, &text, overrides)?;
     }
     let source = ConfigSource {
         path: path.to_owned(),
         text,
         overridden: overrides.iter().map(|o| o.key.clone()).collect(),
     };
-    if config.task() != T::TASK {
-        return Err(InputError::new(format!(
-            "{}: key `task` is \"{}\" but this command runs \"{}\": run `kestrel {}` with \
-             this config",
-            source.origin("task"),
-            config.task().name(),
-            T::TASK.name(),
-            config.task().name()
-        )));
+    if config.kind() != T::KIND {
+        return Err(source
+            .error(
+                "task",
+                format!(
+                    "is \"{}\" but a {} config was expected: run `kestrel {}` with this config",
+                    config.kind().name(),
+                    T::KIND.name(),
+                    config.kind().name()
+                ),
+            )
+            .into());
     }
     let base = path.parent().unwrap_or(Path::new("."));
     config.resolve_paths(base, &|key| source.is_overridden(key));
-    config
-        .validate()
-        .map_err(|(key, expected)| source.error(&key, &expected))?;
+    config.validate().map_err(|e| source.locate(e))?;
     Ok((config, source))
+}
+
+/// The file's `text` with `overrides` set, deserialised; errors name the override.
+fn apply_overrides<T: DeserializeOwned>(
+    path: &Path,
+    text: &str,
+    overrides: &[Override],
+) -> Result<T, ConfigError> {
+    let file = path.display();
+    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        ConfigError::Syntax(format!("{file}: invalid TOML: {}", e.message()))
+    })?;
+    for o in overrides {
+        set_key(&mut table, &o.key, o.value.clone())
+            .map_err(|m| ConfigError::Syntax(format!("--set {}: {m}", o.key)))?;
+    }
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let key = e.path().to_string();
+        // The override may name the key, a table above it, or a key below it
+        // (`--set search.eps.x=1` makes `search.eps` a table).
+        let by_override = overrides
+            .iter()
+            .any(|o| covers(&o.key, &key) || covers(&key, &o.key));
+        let origin = if by_override {
+            format!("--set {key}")
+        } else {
+            format!("{file} (with --set overrides): {}", key_prefix(&key))
+        };
+        ConfigError::Syntax(format!(
+            "{}: {}",
+            origin.trim_end_matches([':', ' ']),
+            e.into_inner().message()
+        ))
+    })
 }
 
 #[cfg(test)]

@@ -1,0 +1,158 @@
+//! `configs/gait.toml`: the sections of a gait search.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use kestrel_config::check::{non_negative, within};
+use kestrel_config::file::resolve;
+use kestrel_config::{ConfigFile, ConfigKind, KeyError};
+use kestrel_optim::SearchConfig;
+use kestrel_policies::GAIT_PARAM_NAMES;
+use kestrel_sim::quadruped::QuadrupedConfig;
+use serde::{Deserialize, Serialize};
+
+use crate::params::check_initial;
+
+/// `[robot]`: which quadruped.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitRobotSection {
+    /// The robot's URDF: four legs of three actuated joints are found in its tree.
+    pub urdf: PathBuf,
+}
+
+impl Default for GaitRobotSection {
+    fn default() -> Self {
+        Self {
+            urdf: PathBuf::from("assets/aibo.urdf"),
+        }
+    }
+}
+
+/// `[objective]`: how an episode is scored for the search.
+///
+/// Score = forward distance / `env.episode_s` - `fall_penalty_m_s` if it fell
+/// - `saturation_penalty_m_s` x (saturation - `saturation_allowance`, when positive).
+///
+/// Why a saturation term: without it the search drives the loci faster than the servos can
+/// follow (swing feet commanded at several times the servo speed limit), the motors saturate
+/// about half the time and the robot's real foot paths are no longer the ones the parameters
+/// describe: the feet scuff through the swing and the body rocks. The spec's mark of a clean
+/// trot is a few percent saturation; the allowance leaves room for that.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitObjectiveSection {
+    /// Subtracted from the score of an episode that fell or diverged, m/s.
+    pub fall_penalty_m_s: f64,
+    /// Subtracted per unit of servo saturation (fraction of joint-substeps where the PD
+    /// torque exceeded the available servo torque) above the allowance, m/s. 0: off.
+    pub saturation_penalty_m_s: f64,
+    /// Saturation fraction allowed without penalty, in [0, 1].
+    pub saturation_allowance: f64,
+}
+
+impl Default for GaitObjectiveSection {
+    fn default() -> Self {
+        Self {
+            fall_penalty_m_s: 0.5,
+            saturation_penalty_m_s: 0.0,
+            saturation_allowance: 0.1,
+        }
+    }
+}
+
+impl GaitObjectiveSection {
+    /// Checks the weights; keys are relative to `[objective]`.
+    pub fn validate(&self) -> Result<(), KeyError> {
+        non_negative("fall_penalty_m_s", self.fall_penalty_m_s)?;
+        non_negative("saturation_penalty_m_s", self.saturation_penalty_m_s)?;
+        within("saturation_allowance", self.saturation_allowance, 0.0, 1.0)
+    }
+}
+
+/// `[eval]`: the held-out evaluation and the robustness sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitEvalSection {
+    /// Held-out episodes (terrain and friction seeds the search never saw).
+    pub episodes: usize,
+    /// Held-out episodes per setting of the robustness sweep (0 skips the sweep).
+    pub robustness_episodes: usize,
+}
+
+impl Default for GaitEvalSection {
+    fn default() -> Self {
+        Self {
+            episodes: 10,
+            robustness_episodes: 5,
+        }
+    }
+}
+
+/// A whole gait config (`configs/gait.toml`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaitConfig {
+    /// Must be `"gait"`.
+    pub task: ConfigKind,
+    /// The robot.
+    #[serde(default)]
+    pub robot: GaitRobotSection,
+    /// The simulation: time step, solver, motors and servo model, ground, falls.
+    #[serde(default)]
+    pub env: QuadrupedConfig,
+    /// Initial gait parameters by name; any not given take the robot's default gait (a
+    /// deliberately slow trot scaled to its legs).
+    #[serde(default)]
+    pub initial: BTreeMap<String, f64>,
+    /// How episodes are scored.
+    #[serde(default)]
+    pub objective: GaitObjectiveSection,
+    /// The search.
+    #[serde(default)]
+    pub search: SearchConfig,
+    /// The held-out evaluation.
+    #[serde(default)]
+    pub eval: GaitEvalSection,
+}
+
+impl GaitConfig {
+    /// The defaults of every section for the robot at `urdf`.
+    pub fn for_robot(urdf: impl Into<PathBuf>) -> Self {
+        Self {
+            task: ConfigKind::Gait,
+            robot: GaitRobotSection { urdf: urdf.into() },
+            env: QuadrupedConfig::default(),
+            initial: BTreeMap::new(),
+            objective: GaitObjectiveSection::default(),
+            search: SearchConfig::default(),
+            eval: GaitEvalSection::default(),
+        }
+    }
+}
+
+impl ConfigFile for GaitConfig {
+    const KIND: ConfigKind = ConfigKind::Gait;
+
+    fn kind(&self) -> ConfigKind {
+        self.task
+    }
+
+    fn resolve_paths(&mut self, base: &Path, is_overridden: &dyn Fn(&str) -> bool) {
+        resolve(&mut self.robot.urdf, "robot.urdf", base, is_overridden);
+    }
+
+    fn validate(&self) -> Result<(), KeyError> {
+        self.env.validate().map_err(|e| e.within("env"))?;
+        check_initial(&self.initial, &GAIT_PARAM_NAMES, "gait").map_err(|e| e.within("initial"))?;
+        self.objective
+            .validate()
+            .map_err(|e| e.within("objective"))?;
+        self.search.validate_for(GAIT_PARAM_NAMES.len())?;
+        kestrel_config::check::at_least("eval.episodes", self.eval.episodes as u64, 1)
+    }
+
+    fn input_files(&self) -> Vec<(String, PathBuf)> {
+        vec![("robot.urdf".to_owned(), self.robot.urdf.clone())]
+    }
+}

@@ -1,0 +1,196 @@
+//! What a gait run reports about held-out episodes: the score of a gait, the robustness
+//! sweep, and the run's evaluation block.
+
+use std::fmt;
+
+use kestrel_optim::{Evaluation, RolloutStatus};
+use kestrel_sim::quadruped::QuadrupedConfig;
+use serde::Serialize;
+
+use super::objective::metric;
+
+/// The held-out metrics of one gait.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GaitScore {
+    /// Mean search score (speed over the full episode, minus penalties), m/s.
+    pub objective: f64,
+    /// Mean forward speed over the episodes, m/s.
+    pub speed_m_s: f64,
+    /// Episodes that fell (or diverged, or were not a valid gait).
+    pub falls: u32,
+    /// Mean foot slip while in contact, m/s.
+    pub foot_slip_m_s: f64,
+    /// Largest torso tilt seen, degrees.
+    pub max_tilt_deg: f64,
+    /// Mean fraction of joint-substeps where the servos could not give the PD torque.
+    pub saturation: f64,
+}
+
+impl GaitScore {
+    /// The score of held-out rollouts, reduced in seed order.
+    pub fn of(evaluation: &Evaluation) -> Self {
+        let rollouts = &evaluation.rollouts;
+        let n = rollouts.len().max(1) as f64;
+        let mean = |slot: usize| rollouts.iter().map(|r| r.metrics[slot]).sum::<f64>() / n;
+        Self {
+            objective: evaluation.mean_return,
+            speed_m_s: mean(metric::SPEED_M_S),
+            falls: rollouts
+                .iter()
+                .filter(|r| r.status != RolloutStatus::Completed)
+                .count() as u32,
+            foot_slip_m_s: mean(metric::FOOT_SLIP_M_S),
+            max_tilt_deg: rollouts
+                .iter()
+                .map(|r| r.metrics[metric::MAX_TILT_DEG])
+                .fold(0.0, f64::max),
+            saturation: mean(metric::SATURATION),
+        }
+    }
+}
+
+impl fmt::Display for GaitScore {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "objective {}, speed {:.4} m/s, falls {}, foot slip {:.3} m/s, max tilt {:.1} deg, \
+             saturation {:.1}%",
+            self.objective,
+            self.speed_m_s,
+            self.falls,
+            self.foot_slip_m_s,
+            self.max_tilt_deg,
+            100.0 * self.saturation
+        )
+    }
+}
+
+/// One setting of the robustness sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobustnessRow {
+    /// What was changed from the config, e.g. `dt=0.0025`.
+    pub setting: String,
+    /// Mean forward speed, m/s.
+    pub speed_m_s: f64,
+    /// Episodes that fell.
+    pub falls: u32,
+}
+
+/// The simulator settings the final gait must hold across: dt 0.0025 and 0.005 (control
+/// period kept), solver iterations 2 and 4, friction 0.6 and 1.0.
+pub fn robustness_settings(base: &QuadrupedConfig) -> Vec<(String, QuadrupedConfig)> {
+    let control_period = base.dt * base.control_substeps as f32;
+    let mut out = Vec::new();
+    for dt in [0.0025f32, 0.005] {
+        let mut c = base.clone();
+        c.dt = dt;
+        c.control_substeps = ((control_period / dt).round() as usize).max(1);
+        out.push((format!("dt={dt}"), c));
+    }
+    for iterations in [2usize, 4] {
+        let mut c = base.clone();
+        c.solver_iterations = iterations;
+        out.push((format!("solver_iterations={iterations}"), c));
+    }
+    for friction in [0.6f32, 1.0] {
+        let mut c = base.clone();
+        c.friction = [friction, friction];
+        out.push((format!("friction={friction}"), c));
+    }
+    out
+}
+
+/// summary.json's `eval` for a gait run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GaitEvaluation {
+    /// Mean held-out score of the final gait (speed minus fall penalties), m/s.
+    pub objective: f64,
+    /// The same for the initial gait, same seeds.
+    pub initial_objective: f64,
+    /// Held-out episodes.
+    pub episodes: usize,
+    /// Episode length, s.
+    pub episode_s: f32,
+    /// Mean forward speed of the final gait, m/s.
+    pub speed_m_s: f64,
+    /// Mean forward speed of the initial gait, m/s.
+    pub initial_speed_m_s: f64,
+    /// Episodes of the final gait that fell.
+    pub falls: u32,
+    /// Episodes of the initial gait that fell.
+    pub initial_falls: u32,
+    /// Mean foot slip of the final gait while in contact, m/s.
+    pub foot_slip_m_s: f64,
+    /// Largest torso tilt of the final gait, degrees.
+    pub max_tilt_deg: f64,
+    /// Mean fraction of joint-substeps the final gait's servos were saturated.
+    pub saturation: f64,
+    /// Slowest mean speed of the final gait over the robustness sweep, m/s.
+    pub robust_min_speed_m_s: Option<f64>,
+    /// Falls of the final gait over the whole robustness sweep.
+    pub robust_falls: Option<u32>,
+    /// Each setting of the sweep.
+    pub robustness: Vec<RobustnessRow>,
+}
+
+impl GaitEvaluation {
+    /// The block for the `initial` and `last` gaits scored on `episodes` episodes of
+    /// `episode_s`, with the final gait's robustness `sweep`.
+    pub fn new(
+        initial: &GaitScore,
+        last: &GaitScore,
+        episodes: usize,
+        episode_s: f32,
+        sweep: Vec<RobustnessRow>,
+    ) -> Self {
+        Self {
+            objective: last.objective,
+            initial_objective: initial.objective,
+            episodes,
+            episode_s,
+            speed_m_s: last.speed_m_s,
+            initial_speed_m_s: initial.speed_m_s,
+            falls: last.falls,
+            initial_falls: initial.falls,
+            foot_slip_m_s: last.foot_slip_m_s,
+            max_tilt_deg: last.max_tilt_deg,
+            saturation: last.saturation,
+            robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
+            robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
+            robustness: sweep,
+        }
+    }
+}
+
+impl crate::Evaluation for GaitEvaluation {
+    fn objectives(&self) -> [f64; 2] {
+        [self.initial_objective, self.objective]
+    }
+}
+
+impl fmt::Display for GaitEvaluation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "held-out ({} episodes of {} s): speed {:.3} m/s (initial {:.3}), falls {} \
+             (initial {}), foot slip {:.3} m/s, max tilt {:.1} deg, saturation {:.1}%",
+            self.episodes,
+            self.episode_s,
+            self.speed_m_s,
+            self.initial_speed_m_s,
+            self.falls,
+            self.initial_falls,
+            self.foot_slip_m_s,
+            self.max_tilt_deg,
+            100.0 * self.saturation
+        )?;
+        for r in &self.robustness {
+            write!(
+                f,
+                "\n  robustness {:<22} speed {:.3} m/s, falls {}",
+                r.setting, r.speed_m_s, r.falls
+            )?;
+        }
+        Ok(())
+    }
+}

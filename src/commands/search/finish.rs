@@ -1,0 +1,175 @@
+//! The end of a run: the held-out evaluation, the watched episode, and the files that make
+//! the run directory complete (summary.json last).
+
+use kestrel_optim::{Evaluator, RolloutCounts};
+use kestrel_tasks::{Evaluation, NamedParams, Task, Watched};
+use serde::Serialize;
+
+use super::CliTask;
+use super::start::Prepared;
+use crate::run_dir;
+
+/// What the evaluation after the search found.
+pub(super) struct Results<T: Task> {
+    evaluation: T::Evaluation,
+    /// The first held-out episode of the final parameters (none if they are not a valid
+    /// controller, which the search's bounds rule out for kestrel's tasks).
+    watched: Option<T::Watched>,
+    /// The final parameters' mean return on the scenarios the next iteration would have
+    /// used: comparable with history.csv's objective column.
+    final_objective: f64,
+}
+
+/// Scores the initial and the final parameters on the same held-out scenarios, and records
+/// the final parameters' first held-out episode.
+pub(super) fn evaluate<T: CliTask>(
+    run: &Prepared<T>,
+    evaluator: &dyn Evaluator,
+) -> anyhow::Result<Results<T>> {
+    let task = &run.task;
+    let theta = &run.search.state().theta;
+    let seeds = task.held_out_seeds(task.held_out_episodes());
+    let evaluation = task.evaluate(evaluator, task.initial(), theta, &seeds);
+    let watched = match seeds.first().map(|&seed| task.watch(theta, seed)) {
+        Some(Ok(watched)) => Some(watched),
+        Some(Err(e)) => {
+            eprintln!("warning: no trajectory.csv or {}: {e}", T::PLOT);
+            None
+        }
+        None => None,
+    };
+    let config = task.search_config();
+    let next =
+        run.search
+            .seeds()
+            .scenario_plan(config.seeding, config.iterations, 1, config.episodes);
+    let final_objective = evaluator
+        .evaluate(task.objective(), theta, next.seeds_for(0))
+        .mean_return;
+    Ok(Results {
+        evaluation,
+        watched,
+        final_objective,
+    })
+}
+
+/// summary.json.
+#[derive(Serialize)]
+struct Summary<'a, E> {
+    task: &'static str,
+    method: &'static str,
+    seeding: &'static str,
+    seed: u64,
+    threads: usize,
+    iterations: usize,
+    rollouts: u64,
+    failed_rollouts: u64,
+    terminated_rollouts: u64,
+    diverged_rollouts: u64,
+    resumed_at: &'a [u64],
+    search_seconds: f64,
+    wall_seconds: f64,
+    initial: Point<'a>,
+    #[serde(rename = "final")]
+    last: Point<'a>,
+    eval: &'a E,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    robot: Option<&'a str>,
+}
+
+/// A parameter vector and its objective.
+#[derive(Serialize)]
+struct Point<'a> {
+    objective: f64,
+    params: NamedParams<'a>,
+}
+
+/// Writes the results into the run directory, summary.json last: it marks the run complete.
+pub(super) fn write<T: CliTask>(
+    run: &Prepared<T>,
+    evaluator: &dyn Evaluator,
+    results: &Results<T>,
+    wall_seconds: f64,
+) -> anyhow::Result<()> {
+    let task = &run.task;
+    let write = |name: &str, bytes: &[u8]| {
+        let path = run.dir.join(name);
+        run_dir::write_atomic(&path, bytes)
+            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+    };
+    let named = |values| NamedParams {
+        names: task.param_names(),
+        values,
+    };
+    let theta = &run.search.state().theta;
+    let params = run_dir::params_toml(T::NAME, named(theta))
+        .map_err(|e| anyhow::anyhow!("{}: {e}", run.dir.join(run_dir::PARAMS).display()))?;
+    write(run_dir::PARAMS, params.as_bytes())?;
+    if let Some(watched) = &results.watched {
+        write(run_dir::TRAJECTORY, &run_dir::rows_csv(watched.rows())?)?;
+        write(T::PLOT, T::plot(watched)?.as_bytes())?;
+    }
+    let history = &run.recorder.checkpoint().history;
+    let last_rollouts = history.last().map_or(0, |r| r.rollouts);
+    let [before, after] = results.evaluation.objectives();
+    let curve = crate::plots::curve_svg(
+        &format!("kestrel {}: learning curve", T::NAME),
+        history,
+        [(0, before), (last_rollouts, after)],
+    )?;
+    write(run_dir::CURVE, curve.as_bytes())?;
+
+    let config = task.search_config();
+    let counts = run.search.state().counts;
+    let summary = Summary {
+        task: T::NAME,
+        method: config.method.name(),
+        seeding: config.seeding.name(),
+        seed: config.seed,
+        threads: evaluator.threads(),
+        iterations: history.len(),
+        rollouts: counts.rollouts,
+        failed_rollouts: failed(&counts),
+        terminated_rollouts: counts.terminated,
+        diverged_rollouts: counts.diverged,
+        resumed_at: &run.recorder.checkpoint().resumed_at,
+        search_seconds: history.last().map_or(0.0, |r| r.seconds),
+        wall_seconds,
+        initial: Point {
+            objective: history.first().map_or(f64::NAN, |r| r.objective),
+            params: named(task.initial()),
+        },
+        last: Point {
+            objective: results.final_objective,
+            params: named(theta),
+        },
+        eval: &results.evaluation,
+        robot: task.robot_name(),
+    };
+    write(
+        run_dir::SUMMARY,
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )
+}
+
+/// The terminal's account of a finished run.
+pub(super) fn report<T: CliTask>(run: &Prepared<T>, results: &Results<T>, seconds: f64) {
+    let counts = run.search.state().counts;
+    if failed(&counts) > 0 {
+        eprintln!(
+            "{} of {} search rollouts failed ({} crashed or fell, {} diverged) and were scored \
+             with the task's failure penalty",
+            failed(&counts),
+            counts.rollouts,
+            counts.terminated,
+            counts.diverged
+        );
+    }
+    eprintln!("{}", results.evaluation);
+    eprintln!("wrote {} in {seconds:.1} s", run.dir.display());
+}
+
+/// Rollouts scored with the failure penalty: ended early by the task or diverged.
+fn failed(counts: &RolloutCounts) -> u64 {
+    counts.terminated + counts.diverged
+}
