@@ -185,3 +185,77 @@ fn print_reports() {
         }
     }
 }
+
+/// The robots the simulation runs, one line per link and joint, f32 values in their shortest
+/// round-trip form: two loads print the same text exactly when their models are bit-identical.
+/// Warnings are left out: they do not change what is simulated.
+fn model_fingerprint(model: &urdf::RobotModel) -> String {
+    let mut out = format!("root {}\n", model.root);
+    for link in &model.links {
+        out += &format!("{link:?}\n");
+    }
+    for joint in &model.joints {
+        out += &format!("{joint:?}\n");
+    }
+    out
+}
+
+const RECORDED_MODELS: &str = "tests/fixtures/recorded_models.txt";
+
+/// The bundled Aibo and the corpus robots load to the models recorded before the loader learnt
+/// the real-world idioms (fixed-joint merging, huge limits, folded rotors), under the default
+/// options and under the quadruped config's (`recompute_inertia`): the existing simulation
+/// results stay bit-identical. `KESTREL_RECORD_MODELS=1` rewrites the record, for a change that
+/// is meant to alter a model.
+#[test]
+fn models_match_the_recorded_ones() {
+    let files = [
+        aibo(),
+        corpus("aibo_ers7_dkotfis.urdf"),
+        corpus("crazyflie_cf2x.urdf"),
+        corpus("pr2_gripper_mimic.urdf"),
+        corpus("stanford_pupper_v2b_floating.urdf"),
+        corpus("unitree_a1.urdf"),
+        corpus("unitree_go2.urdf"),
+    ];
+    let mut text = String::new();
+    for file in &files {
+        for recompute_inertia in [false, true] {
+            let options = LoadOptions {
+                repair: false,
+                recompute_inertia,
+            };
+            let model = urdf::load(file, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let name = std::path::Path::new(file).file_name().unwrap().display();
+            text += &format!("== {name} recompute_inertia={recompute_inertia}\n");
+            text += &model_fingerprint(&model);
+        }
+    }
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(RECORDED_MODELS);
+    if std::env::var_os("KESTREL_RECORD_MODELS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, &text).unwrap();
+        return;
+    }
+    let recorded = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (KESTREL_RECORD_MODELS=1 writes it)",
+            path.display()
+        )
+    });
+    let mut section = "";
+    for (now, then) in text.lines().zip(recorded.lines()) {
+        if now.starts_with("== ") {
+            section = now;
+        }
+        assert_eq!(
+            now, then,
+            "{section}: the model differs from the recorded one"
+        );
+    }
+    assert_eq!(
+        text.lines().count(),
+        recorded.lines().count(),
+        "not the recorded models"
+    );
+}
