@@ -7,7 +7,7 @@
 
 use rapier3d::math::{Pose, Real, Vector};
 
-use super::model::{Geometry, RobotModel};
+use super::model::{Geometry, RobotModel, groups_joined_by};
 
 /// Where a leg sits on the body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -197,26 +197,9 @@ pub enum ForwardAxis {
 /// Rigid groups at q = 0: for each link, the head link of its group (the root or the child of
 /// an actuated hinge) and the link's pose in the head's frame.
 pub(crate) fn rigid_groups(model: &RobotModel) -> (Vec<usize>, Vec<Pose>) {
-    let n = model.links.len();
-    let mut head = vec![usize::MAX; n];
-    let mut pose = vec![Pose::IDENTITY; n];
-    head[model.root] = model.root;
-    let mut stack = vec![model.root];
-    while let Some(l) = stack.pop() {
-        for j in model.child_joints(l) {
-            let joint = &model.joints[j];
-            let c = joint.child;
-            if joint.kind.is_actuated_hinge() {
-                head[c] = c;
-                pose[c] = Pose::IDENTITY;
-            } else {
-                head[c] = head[l];
-                pose[c] = pose[l] * joint.origin;
-            }
-            stack.push(c);
-        }
-    }
-    (head, pose)
+    groups_joined_by(&model.joints, model.links.len(), model.root, |j| {
+        !j.kind.is_actuated_hinge()
+    })
 }
 
 /// Whether a leg's names say it is a front leg (`Some(true)`) or a rear one, from its
@@ -257,6 +240,7 @@ fn end_in_name(name: &str) -> Option<bool> {
     })
 }
 
+/// A chain of three hinges from the base to a foot, before the four legs are chosen.
 struct Candidate {
     joints: [usize; 3],
     foot_link: usize,
@@ -266,7 +250,9 @@ struct Candidate {
     foot_warnings: Vec<String>,
 }
 
-/// Find the foot of a leg ending in `group` (head link `h`, whose parent joint is the knee).
+/// Find the foot of a leg ending in the group whose head link `h` is the knee's child:
+/// the foot link, the foot point in the knee frame and the contact radius. `hip` is the hip
+/// in the knee frame.
 fn find_foot(
     model: &RobotModel,
     head: &[usize],
@@ -275,40 +261,13 @@ fn find_foot(
     hip: Vector,
     warnings: &mut Vec<String>,
 ) -> (usize, Vector, Real) {
-    // The deepest link of the group (farthest from the knee; a leaf on ties) is the foot.
     let members: Vec<usize> = (0..model.links.len()).filter(|l| head[*l] == h).collect();
-    let is_leaf = |l: usize| model.child_joints(l).next().is_none();
-    let mut foot_link = h;
-    let mut best = -1.0;
-    for &m in &members {
-        let d = pose[m].translation.length();
-        if d > best + 1e-6 || (d > best - 1e-6 && is_leaf(m) && !is_leaf(foot_link)) {
-            best = d.max(best);
-            foot_link = m;
-        }
-    }
-    let mut point = pose[foot_link].translation;
-    let mut radius = 0.01;
-    for s in &model.links[foot_link].shapes {
-        if let Geometry::Sphere { radius: r } = s.geometry {
-            point = pose[foot_link].transform_point(s.pose.translation);
-            radius = r;
-        }
-    }
+    let foot_link = deepest_link(model, &members, pose, h);
+    let (mut point, radius) = foot_sphere(model, pose, foot_link);
     // A foot at the knee (as in some third-party Aibo files) would make the knee useless:
     // take the end of the group's collision shapes farthest from the hip instead.
     if point.length() < 0.01 {
-        let mut far = point;
-        for &m in &members {
-            for s in &model.links[m].shapes {
-                for e in s.geometry.extreme_points() {
-                    let p = pose[m].transform_point(s.pose.transform_point(e));
-                    if p.distance(hip) > far.distance(hip) + 1e-6 {
-                        far = p;
-                    }
-                }
-            }
-        }
+        let far = far_end(model, &members, pose, point, hip);
         warnings.push(format!(
             "leg ending at link \"{}\": the foot \"{}\" sits at the knee; the foot point is taken at the far end of the leg's collision shapes, {:.3} m from the knee",
             model.links[h].name,
@@ -320,82 +279,132 @@ fn find_foot(
     (foot_link, point, radius)
 }
 
-/// Find the four legs of a quadruped. Returns the legs found (possibly fewer than four)
-/// and, if exactly four (or more, keeping the four lowest) were found, the [`Legs`].
-pub fn find_legs(
+/// The member of a group farthest from its head link's origin (a leaf on ties): the foot.
+fn deepest_link(model: &RobotModel, members: &[usize], pose: &[Pose], h: usize) -> usize {
+    let is_leaf = |l: usize| model.child_joints(l).next().is_none();
+    let mut foot_link = h;
+    let mut best = -1.0;
+    for &m in members {
+        let d = pose[m].translation.length();
+        if d > best + 1e-6 || (d > best - 1e-6 && is_leaf(m) && !is_leaf(foot_link)) {
+            best = d.max(best);
+            foot_link = m;
+        }
+    }
+    foot_link
+}
+
+/// The foot point and contact radius: the centre of the foot link's (last) sphere, else
+/// the link origin with a 1 cm contact.
+fn foot_sphere(model: &RobotModel, pose: &[Pose], foot_link: usize) -> (Vector, Real) {
+    let mut point = pose[foot_link].translation;
+    let mut radius = 0.01;
+    for s in &model.links[foot_link].shapes {
+        if let Geometry::Sphere { radius: r } = s.geometry {
+            point = pose[foot_link].transform_point(s.pose.translation);
+            radius = r;
+        }
+    }
+    (point, radius)
+}
+
+/// The extreme point of the group's collision shapes farthest from `hip` (`from` if none is
+/// farther).
+fn far_end(
     model: &RobotModel,
-    forward: ForwardAxis,
-    warnings: &mut Vec<String>,
-) -> Result<Legs, String> {
-    let (head, pose) = rigid_groups(model);
-    let root = model.root;
-    let hinges_out = |h: usize| -> Vec<usize> {
-        (0..model.joints.len())
-            .filter(|&j| {
-                let joint = &model.joints[j];
-                joint.kind.is_actuated_hinge() && head[joint.parent] == h
-            })
-            .collect()
-    };
+    members: &[usize],
+    pose: &[Pose],
+    from: Vector,
+    hip: Vector,
+) -> Vector {
+    let mut far = from;
+    for &m in members {
+        for s in &model.links[m].shapes {
+            for e in s.geometry.extreme_points() {
+                let p = pose[m].transform_point(s.pose.transform_point(e));
+                if p.distance(hip) > far.distance(hip) + 1e-6 {
+                    far = p;
+                }
+            }
+        }
+    }
+    far
+}
+
+/// The actuated hinges whose parent link is in the group headed by `h`.
+fn hinges_out(model: &RobotModel, head: &[usize], h: usize) -> Vec<usize> {
+    (0..model.joints.len())
+        .filter(|&j| {
+            let joint = &model.joints[j];
+            joint.kind.is_actuated_hinge() && head[joint.parent] == h
+        })
+        .collect()
+}
+
+/// The three hinges of the leg starting with hinge `j0`, if it is one: each group after a
+/// hinge has exactly one hinge out, the third none.
+fn hinge_chain(model: &RobotModel, head: &[usize], j0: usize) -> Option<[usize; 3]> {
+    let mut chain = vec![j0];
+    let mut h = model.joints[j0].child;
+    loop {
+        match hinges_out(model, head, h).as_slice() {
+            [] => break,
+            [next] if chain.len() < 3 => {
+                chain.push(*next);
+                h = model.joints[*next].child;
+            }
+            _ => return None,
+        }
+    }
+    <[usize; 3]>::try_from(chain).ok()
+}
+
+/// The kinematics and foot of the leg made of hinges `js`.
+fn candidate(model: &RobotModel, head: &[usize], pose: &[Pose], js: [usize; 3]) -> Candidate {
     let limits = |j: usize| -> [Real; 2] {
         model.joints[j]
             .limits
             .unwrap_or([-std::f32::consts::PI, std::f32::consts::PI])
     };
-    let mut candidates = Vec::new();
-    for j0 in hinges_out(root) {
-        let mut chain = vec![j0];
-        let mut h = model.joints[j0].child;
-        let mut ok = true;
-        loop {
-            let out = hinges_out(h);
-            match out.as_slice() {
-                [] => break,
-                [next] if chain.len() < 3 => {
-                    chain.push(*next);
-                    h = model.joints[*next].child;
-                }
-                _ => {
-                    ok = false;
-                    break;
-                }
-            }
-        }
-        if !ok || chain.len() != 3 {
-            continue;
-        }
-        let js = [chain[0], chain[1], chain[2]];
-        let mut offsets = [Pose::IDENTITY; 3];
-        for i in 0..3 {
-            let joint = &model.joints[js[i]];
-            offsets[i] = pose[joint.parent] * joint.origin;
-        }
-        let mut chain = LegChain {
-            offsets,
-            axes: [
-                model.joints[js[0]].axis,
-                model.joints[js[1]].axis,
-                model.joints[js[2]].axis,
-            ],
-            foot: Vector::ZERO,
-            limits: [limits(js[0]), limits(js[1]), limits(js[2])],
-        };
-        // The hip in the knee frame at q = 0: the foot is the end of the leg away from it.
-        let hip_in_knee = chain.joint_poses([0.0; 3])[2].inverse_transform_point(chain.hip());
-        let mut foot_warnings = Vec::new();
-        let (foot_link, foot, foot_radius) =
-            find_foot(model, &head, &pose, h, hip_in_knee, &mut foot_warnings);
-        chain.foot = foot;
-        let foot_at_zero = chain.foot_position([0.0; 3]);
-        candidates.push(Candidate {
-            joints: js,
-            foot_link,
-            foot_radius,
-            chain,
-            foot_at_zero,
-            foot_warnings,
-        });
+    let offsets = js.map(|j| {
+        let joint = &model.joints[j];
+        pose[joint.parent] * joint.origin
+    });
+    let mut chain = LegChain {
+        offsets,
+        axes: js.map(|j| model.joints[j].axis),
+        foot: Vector::ZERO,
+        limits: js.map(limits),
+    };
+    // The hip in the knee frame at q = 0: the foot is the end of the leg away from it.
+    let hip_in_knee = chain.joint_poses([0.0; 3])[2].inverse_transform_point(chain.hip());
+    let mut foot_warnings = Vec::new();
+    let last_group = model.joints[js[2]].child;
+    let (foot_link, foot, foot_radius) = find_foot(
+        model,
+        head,
+        pose,
+        last_group,
+        hip_in_knee,
+        &mut foot_warnings,
+    );
+    chain.foot = foot;
+    Candidate {
+        joints: js,
+        foot_link,
+        foot_radius,
+        foot_at_zero: chain.foot_position([0.0; 3]),
+        chain,
+        foot_warnings,
     }
+}
+
+/// Keep four of the chains found: refuse fewer, and of more keep the four lowest feet.
+fn keep_four(
+    model: &RobotModel,
+    candidates: &mut Vec<Candidate>,
+    warnings: &mut Vec<String>,
+) -> Result<(), String> {
     let found = candidates.len();
     if found < 4 {
         return Err(format!(
@@ -414,53 +423,64 @@ pub fn find_legs(
         ));
         candidates.truncate(4);
     }
-    for c in &mut candidates {
-        warnings.append(&mut c.foot_warnings);
-    }
-    let up = Vector::Z;
-    let centre = candidates
-        .iter()
-        .map(|c| c.chain.hip())
-        .fold(Vector::ZERO, |a, b| a + b)
-        * 0.25;
-    let forward = match forward {
+    Ok(())
+}
+
+/// The walking direction in the base frame, as configured or found.
+fn forward_direction(
+    model: &RobotModel,
+    forward: ForwardAxis,
+    candidates: &[Candidate],
+    centre: Vector,
+) -> Vector {
+    match forward {
         ForwardAxis::PlusX => Vector::X,
         ForwardAxis::MinusX => -Vector::X,
         ForwardAxis::PlusY => Vector::Y,
         ForwardAxis::MinusY => -Vector::Y,
-        ForwardAxis::Auto => {
-            // The spread of the hips along x and y: legs are further apart front to back.
-            let (mut sx, mut sy) = (0.0f32, 0.0f32);
-            for c in &candidates {
-                let d = c.chain.hip() - centre;
-                sx += d.x.abs();
-                sy += d.y.abs();
-            }
-            let axis = if sx >= sy { Vector::X } else { Vector::Y };
-            // The sign from the legs' names, where they all say front or rear, two each.
-            let ends: Vec<Option<bool>> = candidates
-                .iter()
-                .map(|c| named_end(model, c.joints))
-                .collect();
-            let named_front: Vec<Vector> = candidates
-                .iter()
-                .zip(&ends)
-                .filter(|(_, e)| **e == Some(true))
-                .map(|(c, _)| c.chain.hip())
-                .collect();
-            let along =
-                (named_front.iter().fold(Vector::ZERO, |a, b| a + *b) * 0.5 - centre).dot(axis);
-            let decisive = ends.iter().all(Option::is_some) && named_front.len() == 2;
-            if decisive && along < 0.0 { -axis } else { axis }
-        }
-    };
-    let left = up.cross(forward);
-    let frame = BodyFrame { forward, left, up };
+        ForwardAxis::Auto => auto_forward(model, candidates, centre),
+    }
+}
+
+/// [`ForwardAxis::Auto`]: the long axis of the hips' rectangle, pointing to the legs named
+/// front where the names say so, else towards positive x or y.
+fn auto_forward(model: &RobotModel, candidates: &[Candidate], centre: Vector) -> Vector {
+    // The spread of the hips along x and y: legs are further apart front to back.
+    let (mut sx, mut sy) = (0.0f32, 0.0f32);
+    for c in candidates {
+        let d = c.chain.hip() - centre;
+        sx += d.x.abs();
+        sy += d.y.abs();
+    }
+    let axis = if sx >= sy { Vector::X } else { Vector::Y };
+    // The sign from the legs' names, where they all say front or rear, two each.
+    let ends: Vec<Option<bool>> = candidates
+        .iter()
+        .map(|c| named_end(model, c.joints))
+        .collect();
+    let named_front: Vec<Vector> = candidates
+        .iter()
+        .zip(&ends)
+        .filter(|(_, e)| **e == Some(true))
+        .map(|(c, _)| c.chain.hip())
+        .collect();
+    let along = (named_front.iter().fold(Vector::ZERO, |a, b| a + *b) * 0.5 - centre).dot(axis);
+    let decisive = ends.iter().all(Option::is_some) && named_front.len() == 2;
+    if decisive && along < 0.0 { -axis } else { axis }
+}
+
+/// Put each of the four legs at the corner of the body its hip sits at; two at one corner
+/// is refused.
+fn assign_corners(
+    candidates: Vec<Candidate>,
+    frame: &BodyFrame,
+    centre: Vector,
+) -> Result<[Leg; 4], String> {
     let mut slots: [Option<Leg>; 4] = [None, None, None, None];
     for c in candidates {
         let d = c.chain.hip() - centre;
-        let front = d.dot(forward) > 0.0;
-        let is_left = d.dot(left) > 0.0;
+        let front = d.dot(frame.forward) > 0.0;
+        let is_left = d.dot(frame.left) > 0.0;
         let position = match (front, is_left) {
             (true, true) => LegPosition::FrontLeft,
             (true, false) => LegPosition::FrontRight,
@@ -488,10 +508,40 @@ pub fn find_legs(
     let [Some(a), Some(b), Some(c), Some(d)] = slots else {
         return Err("the four legs do not occupy the four corners of the body".into());
     };
-    Ok(Legs {
-        legs: [a, b, c, d],
-        frame,
-    })
+    Ok([a, b, c, d])
+}
+
+/// Find the four legs of a quadruped and the body frame they walk in. Of more than four
+/// three-hinge chains the four with the lowest feet are the legs (with a warning).
+pub fn find_legs(
+    model: &RobotModel,
+    forward: ForwardAxis,
+    warnings: &mut Vec<String>,
+) -> Result<Legs, String> {
+    let (head, pose) = rigid_groups(model);
+    let mut candidates: Vec<Candidate> = hinges_out(model, &head, model.root)
+        .into_iter()
+        .filter_map(|j0| hinge_chain(model, &head, j0))
+        .map(|js| candidate(model, &head, &pose, js))
+        .collect();
+    keep_four(model, &mut candidates, warnings)?;
+    for c in &mut candidates {
+        warnings.append(&mut c.foot_warnings);
+    }
+    let up = Vector::Z;
+    let centre = candidates
+        .iter()
+        .map(|c| c.chain.hip())
+        .fold(Vector::ZERO, |a, b| a + b)
+        * 0.25;
+    let forward = forward_direction(model, forward, &candidates, centre);
+    let frame = BodyFrame {
+        forward,
+        left: up.cross(forward),
+        up,
+    };
+    let legs = assign_corners(candidates, &frame, centre)?;
+    Ok(Legs { legs, frame })
 }
 
 #[cfg(test)]

@@ -215,3 +215,32 @@ pub(crate) fn pose_from(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
         ),
     )
 }
+
+/// The rigid groups the joints `joins` accepts make of a tree rooted at `root`: for each link,
+/// the head link of its group (the root, or the child of a joint not accepted) and the link's
+/// pose in the head's frame at q = 0. Links not reached from the root keep head `usize::MAX`.
+pub(crate) fn groups_joined_by(
+    joints: &[Joint],
+    links: usize,
+    root: usize,
+    joins: impl Fn(&Joint) -> bool,
+) -> (Vec<usize>, Vec<Pose>) {
+    let mut head = vec![usize::MAX; links];
+    let mut pose = vec![Pose::IDENTITY; links];
+    head[root] = root;
+    let mut stack = vec![root];
+    while let Some(l) = stack.pop() {
+        for joint in joints.iter().filter(|j| j.parent == l) {
+            let c = joint.child;
+            if joins(joint) {
+                head[c] = head[l];
+                pose[c] = pose[l] * joint.origin;
+            } else {
+                head[c] = c;
+                pose[c] = Pose::IDENTITY;
+            }
+            stack.push(c);
+        }
+    }
+    (head, pose)
+}
