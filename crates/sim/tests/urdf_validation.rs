@@ -138,3 +138,156 @@ fn missing_file_is_an_io_error_naming_it() {
     assert!(matches!(e, UrdfError::Io { .. }));
     assert!(e.to_string().contains("/nonexistent/robot.urdf"));
 }
+
+// --- The idioms of real-world descriptions, which load by default. ---
+
+fn load_default(text: &str) -> urdf::RobotModel {
+    urdf::load_str("test.urdf", text, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn warnings_of(model: &urdf::RobotModel) -> String {
+    model.warnings.join("\n")
+}
+
+/// A body whose geometry is on the root `base` and whose mass is on `base_inertia`, fixed to
+/// it (the KDL idiom), with a leg link on a hinge. `root_inertial` goes into `base`.
+fn kdl_robot(root_inertial: &str, body_inertia: &str) -> String {
+    format!(
+        r#"<robot name="kdl">
+  <link name="base">{root_inertial}
+    <collision><geometry><box size="0.6 0.3 0.16"/></geometry></collision>
+  </link>
+  <joint name="base_to_base_inertia" type="fixed">
+    <parent link="base"/><child link="base_inertia"/><origin xyz="0 0 0.01"/>
+  </joint>
+  <link name="base_inertia">
+    <inertial><mass value="14"/><inertia {body_inertia}/></inertial>
+  </link>
+  <joint name="hip" type="revolute">
+    <parent link="base"/><child link="thigh"/><origin xyz="0.3 0.1 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="80" velocity="10"/>
+  </joint>
+  <link name="thigh">
+    <inertial><mass value="2"/><inertia ixx="0.016" ixy="0" ixz="0" iyy="0.016" iyz="0" izz="0.0016"/></inertial>
+    <collision><origin xyz="0 0 -0.15"/><geometry><capsule radius="0.04" length="0.22"/></geometry></collision>
+  </link>
+</robot>"#
+    )
+}
+
+const BODY_INERTIA: &str = r#"ixx="0.135" ixy="0" ixz="0" iyy="0.45" iyz="0" izz="0.525""#;
+
+#[test]
+fn a_massless_root_with_the_mass_in_a_fixed_child_loads() {
+    let m = load_default(&kdl_robot("", BODY_INERTIA));
+    assert!((m.mass() - 16.0).abs() < 1e-4, "{}", m.mass());
+    // The child has no geometry of its own: it is judged against the body it is fixed into,
+    // not as a link 1 cm across.
+    assert!(m.warnings.is_empty(), "{}", warnings_of(&m));
+    let options = LoadOptions {
+        recompute_inertia: true,
+        ..Default::default()
+    };
+    let recomputed = urdf::load_str("test.urdf", &kdl_robot("", BODY_INERTIA), &options).unwrap();
+    assert_eq!(recomputed.links, m.links, "a plausible inertia is kept");
+}
+
+#[test]
+fn a_point_mass_root_is_judged_with_the_body_it_is_fixed_to() {
+    // The spelling the issue met: a token mass without inertia on the KDL root.
+    let point = r#"<inertial><mass value="0.001"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#;
+    let m = load_default(&kdl_robot(point, BODY_INERTIA));
+    let all = warnings_of(&m);
+    assert!(
+        all.contains("link \"base\" > inertial > inertia: inertia is not positive definite")
+            && all.contains("accepted"),
+        "{all}"
+    );
+    assert!((m.mass() - 16.001).abs() < 1e-4, "{}", m.mass());
+    // On its own, as the only link of its rigid body, the same point mass is refused as before.
+    let alone = robot(point, "");
+    let e = load(&alone, false).unwrap_err().to_string();
+    assert!(
+        e.contains("link \"base\" > inertial > inertia: inertia is not positive definite"),
+        "{e}"
+    );
+    assert!(!e.contains("merged"), "{e}");
+}
+
+#[test]
+fn a_rigid_body_of_point_masses_is_refused() {
+    let point = r#"<inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#;
+    let text = kdl_robot(point, r#"ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0""#);
+    let e = urdf::load_str("test.urdf", &text, &LoadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("test.urdf") && e.contains("link \"base\" > inertial > inertia"),
+        "{e}"
+    );
+    assert!(e.contains("nor is the merged inertia"), "{e}");
+    // Repair recomputes them from the body's geometry.
+    let m = load(&text, true).unwrap();
+    assert!(
+        warnings_of(&m)
+            .contains("link \"base_inertia\" > inertial: inertia is not positive definite")
+            && warnings_of(&m).contains("rigid body it is fixed into"),
+        "{}",
+        warnings_of(&m)
+    );
+}
+
+#[test]
+fn an_impossible_inertia_is_refused_even_inside_a_rigid_body() {
+    // Merging never excuses a tensor no mass distribution has.
+    let text = kdl_robot(
+        "",
+        r#"ixx="-0.1" ixy="0" ixz="0" iyy="0.45" iyz="0" izz="0.525""#,
+    );
+    let e = urdf::load_str("test.urdf", &text, &LoadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("link \"base_inertia\" > inertial > inertia"),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_implausible_inertia_without_geometry_is_judged_against_its_body() {
+    // 20 kg m^2 on 14 kg: a radius of gyration of 1.2 m, in a body 0.6 m long.
+    let text = kdl_robot("", r#"ixx="20" ixy="0" ixz="0" iyy="20" iyz="0" izz="20""#);
+    let m = load_default(&text);
+    let all = warnings_of(&m);
+    assert!(
+        all.contains("link \"base_inertia\" > inertial: radius of gyration")
+            && all.contains("without geometry of its own, in a rigid body about 0.300 m across"),
+        "{all}"
+    );
+    let options = LoadOptions {
+        recompute_inertia: true,
+        ..Default::default()
+    };
+    let m = urdf::load_str("test.urdf", &text, &options).unwrap();
+    // Recomputed from the body's box, at the link's mass: 14 (0.3^2 + 0.16^2) / 12 about x.
+    let i = m.links[1].inertial.unwrap();
+    assert!((i.mass - 14.0).abs() < 1e-5);
+    assert!(
+        (i.inertia.x_axis.x - 14.0 * (0.09 + 0.0256) / 12.0).abs() < 1e-4,
+        "{i:?}"
+    );
+}
+
+#[test]
+fn a_zero_mass_with_inertia_inside_a_massive_body_is_massless() {
+    let zero = r#"<inertial><mass value="0"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>"#;
+    let m = load_default(&kdl_robot(zero, BODY_INERTIA));
+    assert!(m.links[0].inertial.is_none());
+    let all = warnings_of(&m);
+    assert!(
+        all.contains(
+            "link \"base\" > inertial: zero mass with a non-zero inertia; treated as massless"
+        ),
+        "{all}"
+    );
+}

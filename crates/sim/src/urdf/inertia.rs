@@ -84,19 +84,31 @@ pub(crate) fn inertia_defect(inertia: Matrix) -> Option<String> {
     None
 }
 
-/// Why a (physical) inertia is implausible for a link of characteristic size `size` (m):
-/// a radius of gyration far beyond the link's own extent, as with placeholder `1 kg m^2`
-/// on a 0.1 kg part.
-pub(crate) fn implausibility(inertial: &Inertial, size: Real) -> Option<String> {
+/// Why a (physical) inertia is implausible for `what` (`a link`) of characteristic size `size`
+/// (m): a radius of gyration far beyond its extent, as with placeholder `1 kg m^2` on a
+/// 0.1 kg part.
+pub(crate) fn implausibility(inertial: &Inertial, size: Real, what: &str) -> Option<String> {
     let p = principal_moments(inertial.inertia);
     let largest = p.x.max(p.y).max(p.z);
     let gyration = (largest / inertial.mass).sqrt();
     let bound = 3.0 * size + 0.05;
     (gyration > bound).then(|| {
         format!(
-            "radius of gyration {gyration:.3} m for a link about {size:.3} m across \
+            "radius of gyration {gyration:.3} m for {what} about {size:.3} m across \
              (inertia {largest:.3e} kg m^2 on {:.3} kg) is implausible",
             inertial.mass
         )
     })
+}
+
+/// Whether some mass distribution has this (symmetric) inertia: principal moments
+/// non-negative, each at most the sum of the other two. Point masses, rods and plates
+/// qualify although their inertia is not positive definite.
+pub(crate) fn is_mass_distribution(inertia: Matrix) -> bool {
+    let p = principal_moments(inertia);
+    let tol = 1e-6 * (p.x.abs() + p.y.abs() + p.z.abs());
+    p.min_element() >= -tol
+        && p.x <= p.y + p.z + tol
+        && p.y <= p.x + p.z + tol
+        && p.z <= p.x + p.y + tol
 }

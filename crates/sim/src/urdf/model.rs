@@ -80,8 +80,9 @@ pub struct Inertial {
     pub mass: Real,
     /// Centre of mass in the link frame.
     pub com: Vector,
-    /// Inertia tensor about the centre of mass, in the link frame's axes (kg m^2),
-    /// symmetric positive definite.
+    /// Inertia tensor about the centre of mass, in the link frame's axes (kg m^2): a possible
+    /// mass distribution's, positive definite unless the link is fixed into a rigid body whose
+    /// merged inertia is (a point mass on a KDL root link, say).
     pub inertia: Matrix,
 }
 
@@ -91,6 +92,8 @@ pub struct Link {
     /// The URDF name.
     pub name: String,
     /// Mass properties; `None` where the URDF gives none (or all zeros): a massless frame.
+    /// Also `None` for a zero mass written with an inertia, where the loader made the link
+    /// massless (fixed into a body that has mass).
     pub inertial: Option<Inertial>,
     /// The primitive collision shapes (meshes are not loaded; see `mesh_collisions`).
     pub shapes: Vec<Shape>,
