@@ -291,3 +291,62 @@ fn a_zero_mass_with_inertia_inside_a_massive_body_is_massless() {
         "{all}"
     );
 }
+
+/// `robot()`'s hinge as another joint type, with limits `limit`.
+fn with_joint(kind: &str, limit: &str) -> String {
+    robot(GOOD, "")
+        .replace(r#"type="revolute""#, &format!(r#"type="{kind}""#))
+        .replace(
+            r#"<limit lower="-1" upper="1" effort="1" velocity="5"/>"#,
+            &format!("<limit {limit}/>"),
+        )
+}
+
+#[test]
+fn limits_of_1e16_are_the_sdf_spelling_of_unlimited() {
+    for (kind, limit) in [
+        (
+            "revolute",
+            r#"lower="-1e16" upper="1e16" effort="1" velocity="5""#,
+        ),
+        (
+            "prismatic",
+            r#"lower="-1e16" upper="1e16" effort="1" velocity="5""#,
+        ),
+        (
+            "revolute",
+            r#"lower="-1.5" upper="1e16" effort="1" velocity="5""#,
+        ),
+    ] {
+        let m = load_default(&with_joint(kind, limit));
+        assert_eq!(m.joints[0].limits, None, "{kind} {limit}");
+        let all = warnings_of(&m);
+        assert!(
+            all.contains("joint \"j\" > limit") && all.contains("treated as unlimited"),
+            "{all}"
+        );
+    }
+    // On a continuous joint the limits say nothing: no warning needed.
+    let m = load_default(&with_joint(
+        "continuous",
+        r#"lower="-1e16" upper="1e16" effort="1" velocity="5""#,
+    ));
+    assert!(m.warnings.is_empty(), "{}", warnings_of(&m));
+}
+
+#[test]
+fn non_finite_limits_stay_refused() {
+    for limit in [
+        r#"lower="NaN" upper="1" effort="1" velocity="5""#,
+        r#"lower="-inf" upper="inf" effort="1" velocity="5""#,
+        r#"lower="-1e16" upper="NaN" effort="1" velocity="5""#,
+    ] {
+        let e = load(&with_joint("revolute", limit), true)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("joint \"j\" > limit") && e.contains("expected finite numbers"),
+            "{e}"
+        );
+    }
+}

@@ -143,7 +143,8 @@ pub struct Joint {
     pub origin: Pose,
     /// Unit axis in the joint frame (zero for fixed and floating joints).
     pub axis: Vector,
-    /// Position limits `[lower, upper]` for revolute and prismatic joints.
+    /// Position limits `[lower, upper]` for revolute and prismatic joints; `None` for the
+    /// other kinds and where the URDF writes the limits as unlimited (+-1e16, as SDF does).
     pub limits: Option<[Real; 2]>,
     /// `<limit effort>`: the servo's torque (or force) limit.
     pub effort: Real,

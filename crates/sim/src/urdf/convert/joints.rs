@@ -7,6 +7,10 @@ use super::super::UrdfError;
 use super::super::model::{Joint, JointKind, pose_from};
 use super::Ctx;
 
+/// A position limit at least this large, yet finite, is the Gazebo/SDF spelling of "no limit"
+/// (SDF writes +-1e16), not a travel.
+const UNLIMITED: f64 = 1.0e6;
+
 /// Convert and check joint `j`, already attached to the tree between `parent` and `child`.
 pub(super) fn read_joint(
     ctx: &mut Ctx,
@@ -78,7 +82,8 @@ fn axis(ctx: &Ctx, el: &str, kind: JointKind, j: &urdf_rs::Joint) -> Result<Vect
     Ok(a.normalize())
 }
 
-/// `[lower, upper]` of a revolute or prismatic joint; `None` for other kinds.
+/// `[lower, upper]` of a revolute or prismatic joint; `None` for other kinds, and for limits
+/// written as unlimited.
 fn position_limits(
     ctx: &mut Ctx,
     el: &str,
@@ -86,6 +91,14 @@ fn position_limits(
     l: &urdf_rs::JointLimit,
 ) -> Result<Option<[Real; 2]>, UrdfError> {
     if !matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
+        return Ok(None);
+    }
+    if spelled_unlimited(l) {
+        ctx.warnings.push(format!(
+            "{el} > limit: lower {:e}, upper {:e}: a limit this large is the SDF spelling of \
+             \"unlimited\"; the joint is treated as unlimited",
+            l.lower, l.upper
+        ));
         return Ok(None);
     }
     ctx.finite(&format!("{el} > limit"), &[l.lower, l.upper])?;
@@ -101,6 +114,13 @@ fn position_limits(
         ));
     }
     Ok(Some([lo, hi]))
+}
+
+/// Both limits finite and at least one beyond any real travel. NaN and infinity are no
+/// spelling of anything: they stay refused.
+fn spelled_unlimited(l: &urdf_rs::JointLimit) -> bool {
+    let values = [l.lower, l.upper];
+    values.iter().all(|v| v.is_finite()) && values.iter().any(|v| v.abs() >= UNLIMITED)
 }
 
 /// `<dynamics>` damping and friction, each >= 0.
