@@ -350,3 +350,60 @@ fn non_finite_limits_stay_refused() {
         );
     }
 }
+
+/// `robot()` with a motor-rotor link `rotor` under `arm` on a continuous joint.
+fn with_rotor(rotor_body: &str) -> String {
+    robot(GOOD, "").replace(
+        "</robot>",
+        &format!(
+            r#"  <link name="rotor">{rotor_body}</link>
+  <joint name="rotor_joint" type="continuous">
+    <parent link="arm"/><child link="rotor"/><axis xyz="0 1 0"/>
+    <limit lower="-1e16" upper="1e16" effort="0" velocity="0"/>
+  </joint>
+</robot>"#
+        ),
+    )
+}
+
+const ROTOR_INERTIA: &str = r#"<inertial><mass value="0"/><inertia ixx="2e-5" ixy="0" ixz="0" iyy="3.5e-5" iyz="0" izz="2e-5"/></inertial>"#;
+
+#[test]
+fn a_massless_rotor_leaf_is_folded_into_its_parent() {
+    for body in [ROTOR_INERTIA, ""] {
+        let m = load_default(&with_rotor(body));
+        let j = m.joint_index("rotor_joint").unwrap();
+        assert_eq!(m.joints[j].kind, urdf::JointKind::Fixed, "{body}");
+        assert_eq!(m.joints[j].axis, rapier3d::math::Vector::ZERO);
+        let rotor = m.link_index("rotor").unwrap();
+        assert!(m.links[rotor].inertial.is_none());
+        assert!((m.mass() - 1.1).abs() < 1e-6);
+        let all = warnings_of(&m);
+        assert!(
+            all.contains("joint \"rotor_joint\"") && all.contains("held fixed"),
+            "{all}"
+        );
+        assert_eq!(all.contains("dropped"), !body.is_empty(), "{all}");
+    }
+}
+
+#[test]
+fn a_massless_rotor_with_geometry_or_children_is_not_folded() {
+    // A moving shape without mass cannot be simulated: refused, as before.
+    let shaped = format!(
+        "{ROTOR_INERTIA}<collision><geometry><sphere radius=\"0.02\"/></geometry></collision>"
+    );
+    let e = load(&with_rotor(&shaped), false).unwrap_err().to_string();
+    assert!(
+        e.contains("link \"rotor\" > inertial > mass: mass 0 is not positive"),
+        "{e}"
+    );
+    // A massless frame with children is part of a chain, not a rotor: left moving.
+    let text = with_rotor("").replace(
+        "</robot>",
+        r#"<link name="tip"/><joint name="tip_joint" type="fixed"><parent link="rotor"/><child link="tip"/></joint></robot>"#,
+    );
+    let m = load_default(&text);
+    let j = m.joint_index("rotor_joint").unwrap();
+    assert_eq!(m.joints[j].kind, urdf::JointKind::Continuous);
+}

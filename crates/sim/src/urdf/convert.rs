@@ -2,10 +2,12 @@
 //!
 //! In stages, one module each: the tree the joints form ([`tree`]) and the joints' own values
 //! ([`joints`]); each link's collision shapes ([`shapes`]) and its `<inertial>` as written
-//! ([`mass`]); and mass and inertia judged per rigid body, the links joined by fixed joints,
-//! since that is what is simulated ([`bodies`]).
+//! ([`mass`]); massless leaf links folded into their parents ([`fold`]); and mass and inertia
+//! judged per rigid body, the links joined by fixed joints, since that is what is simulated
+//! ([`bodies`]).
 
 mod bodies;
+mod fold;
 mod joints;
 mod mass;
 mod shapes;
@@ -101,9 +103,10 @@ pub(crate) fn convert(
             hint: String::new(),
         });
     }
-    let joints = read_joints(&mut ctx, robot)?;
+    let mut joints = read_joints(&mut ctx, robot)?;
     let root = tree::root(&ctx, robot, &joints)?;
-    let drafts = read_links(&mut ctx, robot)?;
+    let mut drafts = read_links(&mut ctx, robot)?;
+    fold::fold_massless_leaves(&mut ctx, &mut drafts, &mut joints);
     let inertials = bodies::judge(&mut ctx, &drafts, &joints, root)?;
     let links = drafts
         .into_iter()

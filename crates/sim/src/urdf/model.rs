@@ -93,7 +93,7 @@ pub struct Link {
     pub name: String,
     /// Mass properties; `None` where the URDF gives none (or all zeros): a massless frame.
     /// Also `None` for a zero mass written with an inertia, where the loader made the link
-    /// massless (fixed into a body that has mass).
+    /// massless (folded into its parent, or fixed into a body that has mass).
     pub inertial: Option<Inertial>,
     /// The primitive collision shapes (meshes are not loaded; see `mesh_collisions`).
     pub shapes: Vec<Shape>,
