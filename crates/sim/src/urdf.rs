@@ -6,6 +6,13 @@
 //! quadruped's legs from the kinematic tree and [`inspect`] summarises a file for
 //! `kestrel inspect`. The loader never panics on input: urdf-rs is additionally run behind
 //! `catch_unwind`, so a bug in it becomes an error too.
+//!
+//! It loads, by default and with a warning wherever it interprets, the idioms of the
+//! descriptions ROS tools, MuJoCo, PyBullet, Drake and Pinocchio load: mass and inertia are
+//! judged per rigid body (links merged across fixed joints, so a massless KDL root with the
+//! mass on a fixed child is fine); limits of +-1e16 mean unlimited; massless, shapeless leaf
+//! links on hinges (motor rotors) are folded into their parents; tool-specific extension
+//! elements (`<drake:...>`) and `<loop_joint>` are skipped.
 
 mod convert;
 mod error;
@@ -56,8 +63,9 @@ pub fn load_str(
     options: &LoadOptions,
 ) -> Result<RobotModel, UrdfError> {
     let file = file.as_ref();
-    scan::prescan(file, text)?;
-    let stripped = scan::strip_visuals(text);
+    let skipped = scan::prescan(file, text)?;
+    let without_visuals = scan::strip_visuals(text);
+    let stripped = scan::strip_extensions(&without_visuals);
     let parsed = std::panic::catch_unwind(|| rapier3d_urdf::urdf_rs::read_from_string(&stripped));
     let robot = match parsed {
         Ok(Ok(robot)) => robot,
@@ -74,5 +82,7 @@ pub fn load_str(
             });
         }
     };
-    convert::convert(file, &robot, options)
+    let mut model = convert::convert(file, &robot, options)?;
+    model.warnings.splice(0..0, skipped);
+    Ok(model)
 }

@@ -407,3 +407,40 @@ fn a_massless_rotor_with_geometry_or_children_is_not_folded() {
     let j = m.joint_index("rotor_joint").unwrap();
     assert_eq!(m.joints[j].kind, urdf::JointKind::Continuous);
 }
+
+#[test]
+fn extension_elements_are_skipped_with_a_warning() {
+    let extensions = r#"
+  <loop_joint name="closing" type="revolute"><link1 link="base" xyz="0 0 0"/><link2 link="arm" xyz="0 0 0"/></loop_joint>
+  <drake:joint name="planar_x" type="planar"><parent link="base"/><child link="arm"/></drake:joint>
+  <drake:linear_bushing_rpy><drake:bushing_frameA name="a"/></drake:linear_bushing_rpy>
+</robot>"#;
+    let plain = robot(GOOD, "");
+    for declared in [false, true] {
+        let mut text = plain.replace("</robot>", extensions);
+        if declared {
+            text = text.replace(
+                r#"<robot name="t">"#,
+                r#"<robot name="t" xmlns:drake="http://drake.mit.edu">"#,
+            );
+        }
+        let m = load_default(&text);
+        assert_eq!(m.joints, load_default(&plain).joints, "declared {declared}");
+        let all = warnings_of(&m);
+        for expected in [
+            "loop_joint \"closing\"",
+            "<drake:joint> (1 element)",
+            "<drake:linear_bushing_rpy>",
+        ] {
+            assert!(all.contains(expected), "{expected}: {all}");
+        }
+        assert!(!all.contains("bushing_frameA"), "{all}");
+    }
+    // ROS's own extensions stay silent, as before.
+    let ros = plain.replace(
+        "</robot>",
+        r#"<gazebo reference="arm"><mu1>0.5</mu1></gazebo>
+  <transmission name="t"><type>SimpleTransmission</type><joint name="j"/></transmission></robot>"#,
+    );
+    assert!(load_default(&ros).warnings.is_empty());
+}

@@ -1,8 +1,11 @@
-//! A tolerant pre-scan of the raw XML, run before the URDF parser.
+//! A tolerant pre-scan of the raw XML, run before the URDF parser, and the edits made to the
+//! text before parsing.
 //!
 //! Why: urdf-rs reports an unevaluated xacro expression inside a number as an opaque
 //! float-parse error, and silently returns zero links for a xacro macro file. This scan
-//! finds both first, so the error can name the joint or link and the attribute.
+//! finds both first, so the error can name the joint or link and the attribute. It also
+//! notes the elements that are not URDF but say something about the mechanism, which the
+//! parser would skip without a word (or, for tool-specific `prefix:` elements, trip over).
 
 use std::path::Path;
 
@@ -80,12 +83,85 @@ fn describe(stack: &[Open], tag: &str) -> String {
     parts.join(" > ")
 }
 
+/// Whether a tag is a tool-specific extension (`drake:joint`, `mujoco:...`): namespaced, and
+/// not xacro (whose leftovers are refused or parsed as before).
+fn is_extension_tag(tag: &str) -> bool {
+    tag.split_once(':')
+        .is_some_and(|(prefix, name)| !prefix.is_empty() && !name.is_empty() && prefix != "xacro")
+}
+
+/// Extension elements and closed-loop elements found by [`prescan`], for its warnings.
+#[derive(Default)]
+struct Extensions {
+    /// Outermost tool-specific elements, by tag, with their counts, in order of appearance.
+    namespaced: Vec<(String, usize)>,
+    /// The names of top-level `<loop_joint>` elements.
+    loop_joints: Vec<String>,
+}
+
+impl Extensions {
+    /// Note an element opening with `stack` above it.
+    fn see(&mut self, stack: &[Open], tag: &str, name: Option<&str>) {
+        if stack.iter().any(|o| is_extension_tag(&o.tag)) {
+            return;
+        }
+        if is_extension_tag(tag) {
+            match self.namespaced.iter_mut().find(|(t, _)| t == tag) {
+                Some((_, n)) => *n += 1,
+                None => self.namespaced.push((tag.to_string(), 1)),
+            }
+        } else if tag == "loop_joint" && stack.len() == 1 {
+            self.loop_joints.push(name.unwrap_or("").to_string());
+        }
+    }
+
+    fn warnings(self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .namespaced
+            .into_iter()
+            .map(|(tag, n)| {
+                format!(
+                    "<{tag}> ({n} element{}): a tool-specific extension, not URDF; skipped",
+                    if n == 1 { "" } else { "s" }
+                )
+            })
+            .collect();
+        out.extend(self.loop_joints.into_iter().map(|name| {
+            format!(
+                "loop_joint \"{name}\": closed kinematic loops are not URDF and are not simulated; the loop is left open"
+            )
+        }));
+        out
+    }
+}
+
+/// The error for the first attribute of element `tag` that holds an unevaluated xacro
+/// expression, if one does.
+fn xacro_attribute(
+    file: &Path,
+    stack: &[Open],
+    tag: &str,
+    attrs: &[(String, String)],
+) -> Option<UrdfError> {
+    let (name, value) = attrs
+        .iter()
+        .find(|(_, value)| value.contains("$(") || value.contains("${"))?;
+    Some(UrdfError::Xacro {
+        file: file.to_path_buf(),
+        element: describe(stack, tag),
+        attribute: name.clone(),
+        value: value.clone(),
+    })
+}
+
 /// Check the raw document: a top-level `<link>` must exist and no attribute may hold xacro.
-pub(crate) fn prescan(file: &Path, text: &str) -> Result<(), UrdfError> {
+/// Returns warnings about the non-URDF elements that will be skipped.
+pub(crate) fn prescan(file: &Path, text: &str) -> Result<Vec<String>, UrdfError> {
     let mut stack: Vec<Open> = Vec::new();
     let mut top_level_links = 0usize;
     let mut saw_macro = false;
     let mut first_xacro: Option<UrdfError> = None;
+    let mut extensions = Extensions::default();
     let mut rest = text;
     while let Some(lt) = rest.find('<') {
         rest = &rest[lt..];
@@ -121,23 +197,14 @@ pub(crate) fn prescan(file: &Path, text: &str) -> Result<(), UrdfError> {
             top_level_links += 1;
         }
         if first_xacro.is_none() {
-            for (name, value) in &attrs {
-                if value.contains("$(") || value.contains("${") {
-                    first_xacro = Some(UrdfError::Xacro {
-                        file: file.to_path_buf(),
-                        element: describe(&stack, tag),
-                        attribute: name.clone(),
-                        value: value.clone(),
-                    });
-                    break;
-                }
-            }
+            first_xacro = xacro_attribute(file, &stack, tag, &attrs);
         }
+        let name = attrs
+            .iter()
+            .find(|(k, _)| k == "name")
+            .map(|(_, v)| v.clone());
+        extensions.see(&stack, tag, name.as_deref());
         if !self_closing {
-            let name = attrs
-                .iter()
-                .find(|(k, _)| k == "name")
-                .map(|(_, v)| v.clone());
             stack.push(Open {
                 tag: tag.to_string(),
                 name,
@@ -157,8 +224,79 @@ pub(crate) fn prescan(file: &Path, text: &str) -> Result<(), UrdfError> {
     }
     match first_xacro {
         Some(e) => Err(e),
-        None => Ok(()),
+        None => Ok(extensions.warnings()),
     }
+}
+
+/// The document without its tool-specific extension elements (see [`is_extension_tag`]).
+///
+/// Why: urdf-rs refuses a document whose prefix is not declared, and reads a declared
+/// `<drake:joint>` as a URDF `<joint>`.
+pub(crate) fn strip_extensions(text: &str) -> std::borrow::Cow<'_, str> {
+    let mut out = String::new();
+    let mut rest = text;
+    let mut stripped = false;
+    while let Some(lt) = rest.find('<') {
+        let at = &rest[lt..];
+        if let Some(after) = at.strip_prefix("<!--") {
+            let end = after.find("-->").map_or(at.len(), |e| 4 + e + 3);
+            out.push_str(&rest[..lt + end]);
+            rest = &at[end..];
+            continue;
+        }
+        let tag = tag_name(&at[1..]);
+        if !is_extension_tag(tag) {
+            out.push_str(&rest[..lt + 1]);
+            rest = &at[1..];
+            continue;
+        }
+        out.push_str(&rest[..lt]);
+        rest = skip_element(at, tag);
+        stripped = true;
+    }
+    if !stripped {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    out.push_str(rest);
+    std::borrow::Cow::Owned(out)
+}
+
+/// The tag name at the start of `s` (just after a `<`).
+fn tag_name(s: &str) -> &str {
+    let end = s
+        .find(|c: char| c.is_ascii_whitespace() || c == '>' || c == '/')
+        .unwrap_or(s.len());
+    &s[..end]
+}
+
+/// The text after the element `tag` that `at` starts with (all of it if it is not closed).
+fn skip_element<'t>(at: &'t str, tag: &str) -> &'t str {
+    let Some(gt) = at.find('>') else { return "" };
+    if at[..gt].ends_with('/') {
+        return &at[gt + 1..];
+    }
+    let mut depth = 1;
+    let mut rest = &at[gt + 1..];
+    while let Some(lt) = rest.find('<') {
+        let here = &rest[lt..];
+        let Some(gt) = here.find('>') else { return "" };
+        let (closing, name) = match here[1..].strip_prefix('/') {
+            Some(c) => (true, tag_name(c)),
+            None => (false, tag_name(&here[1..])),
+        };
+        if name == tag {
+            if closing {
+                depth -= 1;
+            } else if !here[..gt].ends_with('/') {
+                depth += 1;
+            }
+        }
+        rest = &here[gt + 1..];
+        if depth == 0 {
+            return rest;
+        }
+    }
+    ""
 }
 
 /// The document without its `<visual>` elements.
@@ -211,6 +349,44 @@ mod tests {
         let e = prescan(Path::new("x.urdf"), text).unwrap_err().to_string();
         assert!(e.contains("joint \"imu_joint\" > origin"), "{e}");
         assert!(e.contains("`rpy`"), "{e}");
+    }
+
+    #[test]
+    fn extension_elements_are_stripped_and_noted() {
+        let text = r#"<robot name="r" xmlns:drake="d"><link name="a"/>
+            <!-- <drake:joint> in a comment stays -->
+            <drake:joint name="x" type="planar"><drake:joint name="nested"/><parent link="a"/></drake:joint>
+            <drake:ball_constraint/><loop_joint name="l"><link1 link="a"/></loop_joint>
+            <joint name="j" type="fixed"><drake:rotor_inertia value="1"/></joint></robot>"#;
+        let stripped = strip_extensions(text);
+        assert!(!stripped.contains("<drake:joint name"), "{stripped}");
+        assert!(!stripped.contains("drake:ball"), "{stripped}");
+        assert!(!stripped.contains("rotor_inertia"), "{stripped}");
+        assert!(stripped.contains("<!-- <drake:joint> in a comment stays -->"));
+        assert!(
+            stripped.contains(r#"<joint name="j" type="fixed"></joint>"#),
+            "{stripped}"
+        );
+        assert!(
+            stripped.contains("<loop_joint"),
+            "urdf-rs skips it: {stripped}"
+        );
+        let notes = prescan(Path::new("x.urdf"), text).unwrap().join("\n");
+        assert!(notes.contains("<drake:joint> (1 element)"), "{notes}");
+        assert!(notes.contains("<drake:rotor_inertia>"), "{notes}");
+        assert!(notes.contains("loop_joint \"l\""), "{notes}");
+        assert!(!notes.contains("nested"), "{notes}");
+    }
+
+    #[test]
+    fn a_plain_document_is_left_alone() {
+        let text = r#"<robot name="r" xmlns:xacro="x"><xacro:property name="p" value="1"/>
+            <link name="a"/><gazebo reference="a"/></robot>"#;
+        assert!(matches!(
+            strip_extensions(text),
+            std::borrow::Cow::Borrowed(_)
+        ));
+        assert!(prescan(Path::new("x.urdf"), text).unwrap().is_empty());
     }
 
     #[test]
