@@ -1,5 +1,7 @@
 //! The loader on the project's own Aibo and on every file of the real-world corpus.
 
+use kestrel_sim::Env;
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::urdf::{self, LoadOptions, UrdfError};
 
 fn corpus(name: &str) -> String {
@@ -10,7 +12,23 @@ fn corpus(name: &str) -> String {
 }
 
 fn aibo() -> String {
-    format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
+    asset("aibo.urdf")
+}
+
+fn asset(name: &str) -> String {
+    format!("{}/../../assets/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every quadruped description the project has: its own two and the corpus's four.
+fn quadrupeds() -> Vec<String> {
+    vec![
+        aibo(),
+        asset("industrial_quadruped.urdf"),
+        corpus("unitree_a1.urdf"),
+        corpus("unitree_go2.urdf"),
+        corpus("stanford_pupper_v2b_floating.urdf"),
+        corpus("aibo_ers7_dkotfis.urdf"),
+    ]
 }
 
 fn assert_quadruped(path: &str) {
@@ -40,14 +58,92 @@ fn aibo_has_four_legs_of_three_joints() {
 }
 
 #[test]
-fn corpus_quadrupeds_have_four_legs_of_three_joints() {
-    for f in [
-        "unitree_a1.urdf",
-        "unitree_go2.urdf",
-        "stanford_pupper_v2b_floating.urdf",
-        "aibo_ers7_dkotfis.urdf",
-    ] {
-        assert_quadruped(&corpus(f));
+fn every_quadruped_has_four_legs_of_three_joints() {
+    for f in quadrupeds() {
+        assert_quadruped(&f);
+    }
+}
+
+/// The sum of a file's `<mass value>`s, read from the text alone (comments left out), as a
+/// check on the loader that shares nothing with it. (`<mass>` elements without a `value`, as
+/// in SDF links inside `<gazebo>`, are not URDF masses.)
+fn written_mass(path: &str) -> f64 {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut uncommented = String::new();
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find("<!--") {
+        uncommented.push_str(&rest[..i]);
+        rest = rest[i..].find("-->").map_or("", |e| &rest[i + e + 3..]);
+    }
+    uncommented.push_str(rest);
+    uncommented
+        .split("<mass")
+        .skip(1)
+        .filter_map(|m| {
+            let tag = &m[..m.find('>').unwrap()];
+            let value = tag.split_once("value=")?.1.split(['"', '\'']).nth(1)?;
+            Some(
+                value
+                    .parse::<f64>()
+                    .unwrap_or_else(|e| panic!("{path}: {value}: {e}")),
+            )
+        })
+        .sum()
+}
+
+#[test]
+fn the_total_mass_is_the_files_link_masses() {
+    let mut files = quadrupeds();
+    files.push(corpus("crazyflie_cf2x.urdf"));
+    files.push(corpus("pr2_gripper_mimic.urdf"));
+    for f in files {
+        let report = urdf::inspect(&f, &LoadOptions::default()).unwrap();
+        let written = written_mass(&f);
+        assert!(
+            (report.mass_kg - written).abs() <= 0.01 * written,
+            "{f}: {} kg loaded, {written} kg written",
+            report.mass_kg
+        );
+    }
+}
+
+#[test]
+fn the_industrial_quadruped_loads_in_its_idioms() {
+    let path = asset("industrial_quadruped.urdf");
+    let model = urdf::load(&path, &LoadOptions::default()).unwrap();
+    assert!((29.0..33.0).contains(&model.mass()), "{}", model.mass());
+    let all = model.warnings.join("\n");
+    // Twelve rotors folded, the lidar's +-1e16 read as unlimited, and nothing else: the KDL
+    // root, the sensor frames and the <gazebo> element need no word.
+    assert_eq!(all.matches("held fixed").count(), 12, "{all}");
+    assert!(all.contains("joint \"lidar_spin\" > limit"), "{all}");
+    assert_eq!(model.warnings.len(), 13, "{all}");
+    let report = urdf::RobotReport::from_model(&model);
+    let fl = report.legs.iter().find(|l| l.name == "front_left").unwrap();
+    assert_eq!(fl.joints, ["LF_HAA", "LF_HFE", "LF_KFE"]);
+    assert_eq!(fl.foot, "LF_FOOT");
+}
+
+#[test]
+fn the_industrial_quadruped_simulates() {
+    let model = urdf::load(asset("industrial_quadruped.urdf"), &LoadOptions::default()).unwrap();
+    let config = QuadrupedConfig::default();
+    let robot = QuadrupedRobot::from_model(model, &config).unwrap();
+    let mut env = QuadrupedEnv::new(robot, config).unwrap();
+    env.reset(1);
+    for _ in 0..100 {
+        let step = env.step(&[0.0; 12]);
+        let o = step.observation;
+        assert!(
+            o.torso_position
+                .iter()
+                .chain(&o.joint_positions)
+                .all(|v| v.is_finite()),
+            "{o:?}"
+        );
+        if step.terminated {
+            break;
+        }
     }
 }
 

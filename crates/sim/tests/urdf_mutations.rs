@@ -87,12 +87,20 @@ fn mutated_corpus_never_panics() {
         *LAST_PANIC.lock().unwrap() =
             format!("{info}\n{}", std::backtrace::Backtrace::force_capture());
     }));
-    for f in FILES {
-        let path = format!(
+    let corpus = FILES.map(|f| {
+        format!(
             "{}/../../../shared/urdf-corpus/{f}",
             env!("CARGO_MANIFEST_DIR")
-        );
-        let text = std::fs::read_to_string(&path).unwrap();
+        )
+    });
+    // The project's own description in the real-world idioms (KDL root, rotors, huge limits).
+    let industrial = format!(
+        "{}/../../assets/industrial_quadruped.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    for path in corpus.iter().chain([&industrial]) {
+        let f = std::path::Path::new(path).file_name().unwrap().display();
+        let text = std::fs::read_to_string(path).unwrap();
         for _ in 0..250 {
             let m = mutate(&text, &mut rng);
             for repair in [false, true] {
@@ -101,7 +109,7 @@ fn mutated_corpus_never_panics() {
                     recompute_inertia: repair,
                 };
                 let r = std::panic::catch_unwind(|| {
-                    let Ok(model) = urdf::load_str(&path, &m, &options) else {
+                    let Ok(model) = urdf::load_str(path, &m, &options) else {
                         return false;
                     };
                     let report = urdf::RobotReport::from_model(&model);
