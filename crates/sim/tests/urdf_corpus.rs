@@ -1,5 +1,7 @@
 //! The loader on the project's own Aibo and on every file of the real-world corpus.
 
+use kestrel_sim::Env;
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::urdf::{self, LoadOptions, UrdfError};
 
 fn corpus(name: &str) -> String {
@@ -10,7 +12,23 @@ fn corpus(name: &str) -> String {
 }
 
 fn aibo() -> String {
-    format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
+    asset("aibo.urdf")
+}
+
+fn asset(name: &str) -> String {
+    format!("{}/../../assets/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every quadruped description the project has: its own two and the corpus's four.
+fn quadrupeds() -> Vec<String> {
+    vec![
+        aibo(),
+        asset("industrial_quadruped.urdf"),
+        corpus("unitree_a1.urdf"),
+        corpus("unitree_go2.urdf"),
+        corpus("stanford_pupper_v2b_floating.urdf"),
+        corpus("aibo_ers7_dkotfis.urdf"),
+    ]
 }
 
 fn assert_quadruped(path: &str) {
@@ -40,14 +58,92 @@ fn aibo_has_four_legs_of_three_joints() {
 }
 
 #[test]
-fn corpus_quadrupeds_have_four_legs_of_three_joints() {
-    for f in [
-        "unitree_a1.urdf",
-        "unitree_go2.urdf",
-        "stanford_pupper_v2b_floating.urdf",
-        "aibo_ers7_dkotfis.urdf",
-    ] {
-        assert_quadruped(&corpus(f));
+fn every_quadruped_has_four_legs_of_three_joints() {
+    for f in quadrupeds() {
+        assert_quadruped(&f);
+    }
+}
+
+/// The sum of a file's `<mass value>`s, read from the text alone (comments left out), as a
+/// check on the loader that shares nothing with it. (`<mass>` elements without a `value`, as
+/// in SDF links inside `<gazebo>`, are not URDF masses.)
+fn written_mass(path: &str) -> f64 {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut uncommented = String::new();
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find("<!--") {
+        uncommented.push_str(&rest[..i]);
+        rest = rest[i..].find("-->").map_or("", |e| &rest[i + e + 3..]);
+    }
+    uncommented.push_str(rest);
+    uncommented
+        .split("<mass")
+        .skip(1)
+        .filter_map(|m| {
+            let tag = &m[..m.find('>').unwrap()];
+            let value = tag.split_once("value=")?.1.split(['"', '\'']).nth(1)?;
+            Some(
+                value
+                    .parse::<f64>()
+                    .unwrap_or_else(|e| panic!("{path}: {value}: {e}")),
+            )
+        })
+        .sum()
+}
+
+#[test]
+fn the_total_mass_is_the_files_link_masses() {
+    let mut files = quadrupeds();
+    files.push(corpus("crazyflie_cf2x.urdf"));
+    files.push(corpus("pr2_gripper_mimic.urdf"));
+    for f in files {
+        let report = urdf::inspect(&f, &LoadOptions::default()).unwrap();
+        let written = written_mass(&f);
+        assert!(
+            (report.mass_kg - written).abs() <= 0.01 * written,
+            "{f}: {} kg loaded, {written} kg written",
+            report.mass_kg
+        );
+    }
+}
+
+#[test]
+fn the_industrial_quadruped_loads_in_its_idioms() {
+    let path = asset("industrial_quadruped.urdf");
+    let model = urdf::load(&path, &LoadOptions::default()).unwrap();
+    assert!((29.0..33.0).contains(&model.mass()), "{}", model.mass());
+    let all = model.warnings.join("\n");
+    // Twelve rotors folded, the lidar's +-1e16 read as unlimited, and nothing else: the KDL
+    // root, the sensor frames and the <gazebo> element need no word.
+    assert_eq!(all.matches("held fixed").count(), 12, "{all}");
+    assert!(all.contains("joint \"lidar_spin\" > limit"), "{all}");
+    assert_eq!(model.warnings.len(), 13, "{all}");
+    let report = urdf::RobotReport::from_model(&model);
+    let fl = report.legs.iter().find(|l| l.name == "front_left").unwrap();
+    assert_eq!(fl.joints, ["LF_HAA", "LF_HFE", "LF_KFE"]);
+    assert_eq!(fl.foot, "LF_FOOT");
+}
+
+#[test]
+fn the_industrial_quadruped_simulates() {
+    let model = urdf::load(asset("industrial_quadruped.urdf"), &LoadOptions::default()).unwrap();
+    let config = QuadrupedConfig::default();
+    let robot = QuadrupedRobot::from_model(model, &config).unwrap();
+    let mut env = QuadrupedEnv::new(robot, config).unwrap();
+    env.reset(1);
+    for _ in 0..100 {
+        let step = env.step(&[0.0; 12]);
+        let o = step.observation;
+        assert!(
+            o.torso_position
+                .iter()
+                .chain(&o.joint_positions)
+                .all(|v| v.is_finite()),
+            "{o:?}"
+        );
+        if step.terminated {
+            break;
+        }
     }
 }
 
@@ -184,4 +280,78 @@ fn print_reports() {
             Err(e) => println!("ERROR {e}\n"),
         }
     }
+}
+
+/// The robots the simulation runs, one line per link and joint, f32 values in their shortest
+/// round-trip form: two loads print the same text exactly when their models are bit-identical.
+/// Warnings are left out: they do not change what is simulated.
+fn model_fingerprint(model: &urdf::RobotModel) -> String {
+    let mut out = format!("root {}\n", model.root);
+    for link in &model.links {
+        out += &format!("{link:?}\n");
+    }
+    for joint in &model.joints {
+        out += &format!("{joint:?}\n");
+    }
+    out
+}
+
+const RECORDED_MODELS: &str = "tests/fixtures/recorded_models.txt";
+
+/// The bundled Aibo and the corpus robots load to the models recorded before the loader learnt
+/// the real-world idioms (fixed-joint merging, huge limits, folded rotors), under the default
+/// options and under the quadruped config's (`recompute_inertia`): the existing simulation
+/// results stay bit-identical. `KESTREL_RECORD_MODELS=1` rewrites the record, for a change that
+/// is meant to alter a model.
+#[test]
+fn models_match_the_recorded_ones() {
+    let files = [
+        aibo(),
+        corpus("aibo_ers7_dkotfis.urdf"),
+        corpus("crazyflie_cf2x.urdf"),
+        corpus("pr2_gripper_mimic.urdf"),
+        corpus("stanford_pupper_v2b_floating.urdf"),
+        corpus("unitree_a1.urdf"),
+        corpus("unitree_go2.urdf"),
+    ];
+    let mut text = String::new();
+    for file in &files {
+        for recompute_inertia in [false, true] {
+            let options = LoadOptions {
+                repair: false,
+                recompute_inertia,
+            };
+            let model = urdf::load(file, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let name = std::path::Path::new(file).file_name().unwrap().display();
+            text += &format!("== {name} recompute_inertia={recompute_inertia}\n");
+            text += &model_fingerprint(&model);
+        }
+    }
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(RECORDED_MODELS);
+    if std::env::var_os("KESTREL_RECORD_MODELS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, &text).unwrap();
+        return;
+    }
+    let recorded = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (KESTREL_RECORD_MODELS=1 writes it)",
+            path.display()
+        )
+    });
+    let mut section = "";
+    for (now, then) in text.lines().zip(recorded.lines()) {
+        if now.starts_with("== ") {
+            section = now;
+        }
+        assert_eq!(
+            now, then,
+            "{section}: the model differs from the recorded one"
+        );
+    }
+    assert_eq!(
+        text.lines().count(),
+        recorded.lines().count(),
+        "not the recorded models"
+    );
 }

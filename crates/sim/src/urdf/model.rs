@@ -80,8 +80,9 @@ pub struct Inertial {
     pub mass: Real,
     /// Centre of mass in the link frame.
     pub com: Vector,
-    /// Inertia tensor about the centre of mass, in the link frame's axes (kg m^2),
-    /// symmetric positive definite.
+    /// Inertia tensor about the centre of mass, in the link frame's axes (kg m^2): a possible
+    /// mass distribution's, positive definite unless the link is fixed into a rigid body whose
+    /// merged inertia is (a point mass on a KDL root link, say).
     pub inertia: Matrix,
 }
 
@@ -91,6 +92,8 @@ pub struct Link {
     /// The URDF name.
     pub name: String,
     /// Mass properties; `None` where the URDF gives none (or all zeros): a massless frame.
+    /// Also `None` for a zero mass written with an inertia, where the loader made the link
+    /// massless (folded into its parent, or fixed into a body that has mass).
     pub inertial: Option<Inertial>,
     /// The primitive collision shapes (meshes are not loaded; see `mesh_collisions`).
     pub shapes: Vec<Shape>,
@@ -140,7 +143,8 @@ pub struct Joint {
     pub origin: Pose,
     /// Unit axis in the joint frame (zero for fixed and floating joints).
     pub axis: Vector,
-    /// Position limits `[lower, upper]` for revolute and prismatic joints.
+    /// Position limits `[lower, upper]` for revolute and prismatic joints; `None` for the
+    /// other kinds and where the URDF writes the limits as unlimited (+-1e16, as SDF does).
     pub limits: Option<[Real; 2]>,
     /// `<limit effort>`: the servo's torque (or force) limit.
     pub effort: Real,
@@ -214,4 +218,33 @@ pub(crate) fn pose_from(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
             rpy[0] as Real,
         ),
     )
+}
+
+/// The rigid groups the joints `joins` accepts make of a tree rooted at `root`: for each link,
+/// the head link of its group (the root, or the child of a joint not accepted) and the link's
+/// pose in the head's frame at q = 0. Links not reached from the root keep head `usize::MAX`.
+pub(crate) fn groups_joined_by(
+    joints: &[Joint],
+    links: usize,
+    root: usize,
+    joins: impl Fn(&Joint) -> bool,
+) -> (Vec<usize>, Vec<Pose>) {
+    let mut head = vec![usize::MAX; links];
+    let mut pose = vec![Pose::IDENTITY; links];
+    head[root] = root;
+    let mut stack = vec![root];
+    while let Some(l) = stack.pop() {
+        for joint in joints.iter().filter(|j| j.parent == l) {
+            let c = joint.child;
+            if joins(joint) {
+                head[c] = head[l];
+                pose[c] = pose[l] * joint.origin;
+            } else {
+                head[c] = c;
+                pose[c] = Pose::IDENTITY;
+            }
+            stack.push(c);
+        }
+    }
+    (head, pose)
 }
