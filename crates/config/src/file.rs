@@ -55,18 +55,30 @@ impl Override {
     }
 }
 
-impl std::str::FromStr for Override {
-    type Err = String;
+/// A `KEY=VALUE` override that is not one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OverrideSyntax(String);
 
-    fn from_str(s: &str) -> Result<Self, String> {
+impl std::fmt::Display for OverrideSyntax {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for OverrideSyntax {}
+
+impl std::str::FromStr for Override {
+    type Err = OverrideSyntax;
+
+    fn from_str(s: &str) -> Result<Self, OverrideSyntax> {
         let (key, raw) = s
             .split_once('=')
-            .ok_or_else(|| format!("`{s}` is not KEY=VALUE"))?;
+            .ok_or_else(|| OverrideSyntax(format!("`{s}` is not KEY=VALUE")))?;
         let key = key.trim();
         if !is_dotted_key(key) {
-            return Err(format!(
+            return Err(OverrideSyntax(format!(
                 "`{key}` is not a dotted config key (like search.iterations)"
-            ));
+            )));
         }
         let raw = raw.trim();
         let value = format!("v = {raw}")

@@ -114,11 +114,11 @@ impl HoverControllerConfig {
 /// The lecture's hover controller; see the [module docs](self).
 ///
 /// ```
-/// use kestrel_policies::{HoverController, Policy};
+/// use kestrel_policies::HoverController;
 /// use kestrel_sim::helicopter::HoverObservation;
 ///
 /// let controller = HoverController::weak_baseline();
-/// let at_hover = controller.act(&HoverObservation::default());
+/// let at_hover = controller.action(&HoverObservation::default());
 /// // At the target the controls are the trims: aileron 0.02, collective 0.23.
 /// assert_eq!(at_hover, [0.02, 0.0, 0.0, 0.23]);
 /// ```

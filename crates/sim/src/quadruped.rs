@@ -128,10 +128,10 @@ impl QuadrupedRobot {
     pub fn from_model(model: RobotModel, config: &QuadrupedConfig) -> Result<Self, QuadrupedError> {
         config.validate()?;
         let mut warnings = model.warnings.clone();
-        let legs = urdf::find_legs(&model, config.forward, &mut warnings).map_err(|message| {
+        let legs = urdf::find_legs(&model, config.forward, &mut warnings).map_err(|e| {
             UrdfError::Unusable {
                 file: model.source.clone(),
-                message: format!("not a quadruped: {message}"),
+                message: e.to_string(),
             }
         })?;
         let servos = build::servos(&model, &legs, config, &mut warnings)?;

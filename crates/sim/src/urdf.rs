@@ -25,7 +25,9 @@ mod scan;
 use std::path::Path;
 
 pub use error::UrdfError;
-pub use legs::{BodyFrame, ForwardAxis, Leg, LegChain, LegPosition, Legs, find_legs};
+pub use legs::{
+    BodyFrame, ForwardAxis, Leg, LegChain, LegPosition, Legs, NotAQuadruped, find_legs,
+};
 pub use model::{Geometry, Inertial, Joint, JointKind, Link, RobotModel, Shape};
 pub use report::{LegReport, RobotReport, inspect, inspect_str};
 

@@ -167,3 +167,224 @@ fn check_iterations(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    //! The driver with a task of its own: nothing in it is hover's or gait's.
+    use super::*;
+    use kestrel_config::{ConfigFile, ConfigKind, KeyError};
+    use kestrel_optim::{Objective, ParamSpace, Rollout, RolloutStatus, SearchConfig};
+    use kestrel_tasks::scene::Scene;
+    use kestrel_tasks::{EpisodeLength, TaskError};
+    use serde::{Deserialize, Serialize};
+
+    #[derive(Clone, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct ToyConfig {
+        task: ConfigKind,
+        search: SearchConfig,
+        initial: Vec<f64>,
+    }
+
+    impl ConfigFile for ToyConfig {
+        // A stand-in: the driver only needs the config's kind to match the task's.
+        const KIND: ConfigKind = ConfigKind::Gait;
+        fn kind(&self) -> ConfigKind {
+            self.task
+        }
+        fn validate(&self) -> Result<(), KeyError> {
+            self.search.validate_for(2)
+        }
+    }
+
+    /// Maximise -(x - 1)^2 - (y - 1)^2; beyond |x| > 3 the "simulation" blows up: NaN,
+    /// reported as diverged with a finite penalty, as a task must.
+    struct Parabola;
+
+    impl Objective for Parabola {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rollout(&self, p: &[f64], _seed: u64) -> Rollout {
+            if p[0].abs() > 3.0 {
+                Rollout::new(-100.0, RolloutStatus::Diverged, 1)
+            } else {
+                Rollout::completed(-(p[0] - 1.0).powi(2) - (p[1] - 1.0).powi(2), 1)
+            }
+        }
+    }
+
+    struct Toy {
+        config: ToyConfig,
+        space: ParamSpace,
+    }
+
+    #[derive(Clone, Debug, Serialize)]
+    struct ToyScore {
+        objective: f64,
+    }
+
+    impl std::fmt::Display for ToyScore {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "objective {}", self.objective)
+        }
+    }
+
+    #[derive(Serialize)]
+    struct ToyEvaluation {
+        objective: f64,
+        initial_objective: f64,
+    }
+
+    impl std::fmt::Display for ToyEvaluation {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "toy: {}", self.objective)
+        }
+    }
+
+    impl kestrel_tasks::Evaluation for ToyEvaluation {
+        fn objectives(&self) -> [f64; 2] {
+            [self.initial_objective, self.objective]
+        }
+    }
+
+    struct ToyWatched(Vec<ToyScore>, Scene);
+
+    impl kestrel_tasks::Watched for ToyWatched {
+        type Row = ToyScore;
+        fn rows(&self) -> &[ToyScore] {
+            &self.0
+        }
+        fn scene(&self) -> &Scene {
+            &self.1
+        }
+    }
+
+    impl Task for Toy {
+        const NAME: &'static str = "gait";
+        type Config = ToyConfig;
+        type Score = ToyScore;
+        type Evaluation = ToyEvaluation;
+        type Watched = ToyWatched;
+
+        fn new(config: ToyConfig) -> Result<Self, TaskError> {
+            Ok(Self {
+                config,
+                space: ParamSpace::unit(2),
+            })
+        }
+        fn config(&self) -> &ToyConfig {
+            &self.config
+        }
+        fn search_config(&self) -> &SearchConfig {
+            &self.config.search
+        }
+        fn held_out_episodes(&self) -> usize {
+            2
+        }
+        fn episode_length(&self) -> EpisodeLength {
+            EpisodeLength::Steps(1)
+        }
+        fn param_names(&self) -> &'static [&'static str] {
+            &["x", "y"]
+        }
+        fn space(&self) -> &ParamSpace {
+            &self.space
+        }
+        fn initial(&self) -> &[f64] {
+            &self.config.initial
+        }
+        fn objective(&self) -> &dyn Objective {
+            &Parabola
+        }
+        fn objectives(&self) -> Vec<&dyn Objective> {
+            vec![&Parabola]
+        }
+        fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> ToyScore {
+            ToyScore {
+                objective: evaluator.evaluate(&Parabola, params, seeds).mean_return,
+            }
+        }
+        fn evaluate(
+            &self,
+            evaluator: &dyn Evaluator,
+            initial: &[f64],
+            theta: &[f64],
+            seeds: &[u64],
+        ) -> ToyEvaluation {
+            ToyEvaluation {
+                objective: self.score(evaluator, theta, seeds).objective,
+                initial_objective: self.score(evaluator, initial, seeds).objective,
+            }
+        }
+        fn watch(&self, params: &[f64], _seed: u64) -> Result<ToyWatched, TaskError> {
+            let objective = Parabola.rollout(params, 0).episode_return;
+            let scene = Scene {
+                title: "toy".into(),
+                ground_z: 0.0,
+                ground_half_width: 1.0,
+                grid_m: 1.0,
+                bodies: Vec::new(),
+                frames: Vec::new(),
+            };
+            Ok(ToyWatched(vec![ToyScore { objective }], scene))
+        }
+    }
+
+    impl CliTask for Toy {
+        const PLOT: &'static str = "toy.svg";
+        fn plot(_: &ToyWatched) -> Result<String, PlotError> {
+            Ok("<svg/>".into())
+        }
+    }
+
+    #[test]
+    fn a_task_of_its_own_runs_and_counts_diverged_rollouts() {
+        let dir = std::env::temp_dir().join(format!("kestrel-toy-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let config = dir.join("toy.toml");
+        // Central differences at x = 2.99 with eps 0.05 put one point beyond 3.
+        std::fs::write(
+            &config,
+            "task = \"gait\"\ninitial = [2.99, 0.0]\n[search]\niterations = 5\nstep_rule = \
+             \"fixed\"\nstep_size = 0.1\n",
+        )
+        .unwrap();
+        let out = dir.join("run");
+        let args = SearchArgs {
+            config: Some(config),
+            out: Some(out.clone()),
+            resume: None,
+            overrides: Vec::new(),
+            threads: Some(2),
+            force: false,
+            quiet: true,
+            print_config: false,
+        };
+        run::<Toy>(&args).unwrap();
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["task"], "gait");
+        assert_eq!(summary["iterations"], 5);
+        assert!(
+            summary["diverged_rollouts"].as_u64().unwrap() > 0,
+            "{summary}"
+        );
+        assert_eq!(summary["failed_rollouts"], summary["diverged_rollouts"]);
+        let params = std::fs::read_to_string(out.join("params.toml")).unwrap();
+        assert!(params.contains("task = \"gait\"") && params.contains("\nx = "));
+        assert!(out.join("toy.svg").exists() && out.join("trajectory.csv").exists());
+        // A completed run resumes to nothing.
+        let resume = SearchArgs {
+            config: None,
+            out: None,
+            resume: Some(out.clone()),
+            ..args
+        };
+        let err = run::<Toy>(&resume).unwrap_err();
+        assert!(err.downcast_ref::<InputError>().is_some(), "{err}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}

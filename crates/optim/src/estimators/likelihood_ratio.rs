@@ -96,16 +96,7 @@ pub fn action(
         None
     };
 
-    reward_to_go.resize_with(jobs.len(), Vec::new);
-    for (rtg, rollout) in reward_to_go.iter_mut().zip(explored.iter()) {
-        rtg.clear();
-        rtg.resize(rollout.steps(), 0.0);
-        let mut acc = 0.0;
-        for t in (0..rollout.steps()).rev() {
-            acc += rollout.rewards[t];
-            rtg[t] = acc;
-        }
-    }
+    fill_reward_to_go(explored, reward_to_go);
     let group = match ctx.settings.seeding {
         Seeding::Independent => k * p,
         Seeding::Common | Seeding::Fixed => p,
@@ -113,29 +104,12 @@ pub fn action(
     let mut gradient = vec![0.0; n];
     let mut sums = Vec::new();
     for start in (0..jobs.len()).step_by(group) {
-        let members = start..start + group;
-        let horizon = members
-            .clone()
-            .map(|i| explored[i].steps())
-            .max()
-            .unwrap_or(0);
-        sums.clear();
-        sums.resize(horizon, 0.0);
-        for i in members.clone() {
-            for (s, g) in sums.iter_mut().zip(&reward_to_go[i]) {
-                *s += g;
-            }
-        }
-        let others = (group - 1) as f64;
-        for i in members {
-            let rollout = &explored[i];
-            for (t, (&g, &s)) in reward_to_go[i].iter().zip(&sums).enumerate() {
-                let advantage = g - (s - g) / others;
-                for (acc, score) in gradient.iter_mut().zip(rollout.score(t)) {
-                    *acc += advantage * score;
-                }
-            }
-        }
+        add_group(
+            &explored[start..start + group],
+            &reward_to_go[start..start + group],
+            &mut sums,
+            &mut gradient,
+        );
     }
     let m = jobs.len() as f64;
     for g in &mut gradient {
@@ -145,5 +119,51 @@ pub fn action(
         gradient,
         center_return,
         counts,
+    }
+}
+
+/// Each rollout's reward-to-go `G_t = sum_{t' >= t} r_t'`, into buffers kept between calls.
+fn fill_reward_to_go(explored: &[ExploredRollout], reward_to_go: &mut Vec<Vec<f64>>) {
+    reward_to_go.resize_with(explored.len(), Vec::new);
+    for (rtg, rollout) in reward_to_go.iter_mut().zip(explored) {
+        rtg.clear();
+        rtg.resize(rollout.steps(), 0.0);
+        let mut acc = 0.0;
+        for t in (0..rollout.steps()).rev() {
+            acc += rollout.rewards[t];
+            rtg[t] = acc;
+        }
+    }
+}
+
+/// Adds one group's `sum_i sum_t (G_t^i - b_t^i) score_t^i` to `gradient`, with the
+/// leave-one-out per-step baseline `b_t^i` = the mean reward-to-go of the group's other
+/// members at step t (zero past an episode's end). `sums` is a reusable buffer.
+fn add_group(
+    members: &[ExploredRollout],
+    reward_to_go: &[Vec<f64>],
+    sums: &mut Vec<f64>,
+    gradient: &mut [f64],
+) {
+    let horizon = members
+        .iter()
+        .map(ExploredRollout::steps)
+        .max()
+        .unwrap_or(0);
+    sums.clear();
+    sums.resize(horizon, 0.0);
+    for rtg in reward_to_go {
+        for (s, g) in sums.iter_mut().zip(rtg) {
+            *s += g;
+        }
+    }
+    let others = (members.len() - 1) as f64;
+    for (rollout, rtg) in members.iter().zip(reward_to_go) {
+        for (t, (&g, &s)) in rtg.iter().zip(sums.iter()).enumerate() {
+            let advantage = g - (s - g) / others;
+            for (acc, score) in gradient.iter_mut().zip(rollout.score(t)) {
+                *acc += advantage * score;
+            }
+        }
     }
 }

@@ -404,12 +404,12 @@ fn keep_four(
     model: &RobotModel,
     candidates: &mut Vec<Candidate>,
     warnings: &mut Vec<String>,
-) -> Result<(), String> {
+) -> Result<(), NotAQuadruped> {
     let found = candidates.len();
     if found < 4 {
-        return Err(format!(
+        return Err(NotAQuadruped(format!(
             "found {found} leg(s) of three actuated joints from the base to a foot; a quadruped needs 4"
-        ));
+        )));
     }
     if found > 4 {
         // Legs hang down (URDF convention: base z up); a head or tail chain does not.
@@ -475,7 +475,7 @@ fn assign_corners(
     candidates: Vec<Candidate>,
     frame: &BodyFrame,
     centre: Vector,
-) -> Result<[Leg; 4], String> {
+) -> Result<[Leg; 4], NotAQuadruped> {
     let mut slots: [Option<Leg>; 4] = [None, None, None, None];
     for c in candidates {
         let d = c.chain.hip() - centre;
@@ -492,10 +492,10 @@ fn assign_corners(
             .position(|p| *p == position)
             .unwrap_or(0);
         if slots[slot].is_some() {
-            return Err(format!(
+            return Err(NotAQuadruped(format!(
                 "two legs sit at the {} corner; the hips do not form a rectangle around the body",
                 position.name()
-            ));
+            )));
         }
         slots[slot] = Some(Leg {
             position,
@@ -506,10 +506,17 @@ fn assign_corners(
         });
     }
     let [Some(a), Some(b), Some(c), Some(d)] = slots else {
-        return Err("the four legs do not occupy the four corners of the body".into());
+        return Err(NotAQuadruped(
+            "the four legs do not occupy the four corners of the body".into(),
+        ));
     };
     Ok([a, b, c, d])
 }
+
+/// Why a robot's tree holds no quadruped's four legs.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("not a quadruped: {0}")]
+pub struct NotAQuadruped(pub String);
 
 /// Find the four legs of a quadruped and the body frame they walk in. Of more than four
 /// three-hinge chains the four with the lowest feet are the legs (with a warning).
@@ -517,7 +524,7 @@ pub fn find_legs(
     model: &RobotModel,
     forward: ForwardAxis,
     warnings: &mut Vec<String>,
-) -> Result<Legs, String> {
+) -> Result<Legs, NotAQuadruped> {
     let (head, pose) = rigid_groups(model);
     let mut candidates: Vec<Candidate> = hinges_out(model, &head, model.root)
         .into_iter()

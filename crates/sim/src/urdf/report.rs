@@ -51,7 +51,7 @@ impl RobotReport {
                 })
                 .collect(),
             Err(why) => {
-                warnings.push(format!("not a quadruped: {why}"));
+                warnings.push(why.to_string());
                 Vec::new()
             }
         };

@@ -213,3 +213,117 @@ impl Task for GaitTask {
         Some(&self.robot().model.name)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Watched;
+    use kestrel_sim::quadruped::LEGS;
+
+    /// The bundled Aibo's gait task with `episode_s` episodes.
+    fn short_task(episode_s: f32) -> GaitTask {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/aibo.urdf");
+        let mut config = GaitConfig::for_robot(urdf);
+        config.env.episode_s = episode_s;
+        GaitTask::new(config).unwrap()
+    }
+
+    #[test]
+    fn the_watched_episode_is_the_one_the_search_scores() {
+        let t = short_task(1.0);
+        let params = t.default_params();
+        let watched = t.watch(&params, 5).unwrap();
+        let m = watched.metrics;
+        let steps = t.gait().env_config().episode_steps();
+        assert_eq!(m.steps, steps);
+        assert_eq!(watched.rows().len(), steps, "one row per step");
+        assert_eq!(
+            watched.samples.len(),
+            steps + 1,
+            "the reset, then every step"
+        );
+        let scored = t.gait().rollout(&params, 5);
+        assert_eq!(scored.metrics[metric::DISTANCE_M], f64::from(m.distance_m));
+        let last = watched.samples.last().unwrap();
+        assert!(m.distance_m > 0.02, "{m:?}");
+        assert!(
+            (last.distance_m - m.distance_m).abs() < 1e-5,
+            "{last:?} vs {m:?}"
+        );
+        assert_eq!(watched.samples[0].distance_m, 0.0);
+        // Feet below the hips, front feet ahead of them and rear feet behind, left feet to
+        // the left: the body frame's axes, from the joint angles.
+        for s in &watched.samples {
+            for (l, foot) in s.feet_m.iter().enumerate() {
+                let leg = LEGS[l];
+                assert!(foot[2] < -0.05, "{leg:?} {foot:?}");
+                assert_eq!(foot[0] > 0.0, leg.is_front(), "{leg:?} {foot:?}");
+                assert_eq!(foot[1] > 0.0, leg.is_left(), "{leg:?} {foot:?}");
+            }
+        }
+        // Some foot bears load at some time, and not every foot all the time: a trot.
+        assert!(
+            watched
+                .samples
+                .iter()
+                .any(|s| s.contacts.iter().any(|&c| c))
+        );
+        assert!(
+            watched
+                .samples
+                .iter()
+                .any(|s| s.contacts.iter().any(|&c| !c))
+        );
+    }
+
+    #[test]
+    fn the_scene_has_every_body_and_a_finite_frame_per_step() {
+        let t = short_task(0.3);
+        let watched = t.watch(&t.default_params(), 7).unwrap();
+        let scene = watched.scene();
+        assert_eq!(scene.bodies.len(), 13);
+        assert!(scene.bodies.iter().all(|b| !b.shapes.is_empty()));
+        let steps = t.gait().env_config().episode_steps();
+        assert_eq!(
+            scene.frames.len(),
+            steps + 1,
+            "the reset, then one per step"
+        );
+        for frame in &scene.frames {
+            assert_eq!(frame.poses.len(), 13);
+            assert!(frame.poses.iter().flatten().all(|v| v.is_finite()));
+        }
+        assert_eq!(scene.frames[0].t, 0.0);
+        assert!(scene.frames.windows(2).all(|w| w[1].t > w[0].t));
+        // The robot moves, and the last caption's distance is the env's.
+        let (first, last) = (&scene.frames[0].poses[0], &scene.frames[steps].poses[0]);
+        assert!(first != last);
+        let shown = format!("distance {:.3} m", watched.metrics.distance_m);
+        assert!(
+            scene.frames[steps].caption.starts_with(&shown),
+            "{} vs {shown}",
+            scene.frames[steps].caption
+        );
+    }
+
+    #[test]
+    fn an_invalid_gait_is_refused_by_watch_and_scored_as_a_fall() {
+        let t = short_task(0.1);
+        let mut params = t.default_params();
+        params[10] = -1.0; // a negative period
+        let err = t.watch(&params, 0).unwrap_err().to_string();
+        assert!(err.contains("not a valid gait"), "{err}");
+        let r = t.gait().rollout(&params, 0);
+        assert_eq!(r.status, kestrel_optim::RolloutStatus::Terminated);
+        assert_eq!(r.episode_return, -t.config().objective.fall_penalty_m_s);
+    }
+
+    #[test]
+    fn objectives_are_the_search_then_the_sweep_in_a_fixed_order() {
+        let t = short_task(0.2);
+        let all = t.objectives();
+        assert_eq!(all.len(), 1 + robustness_settings(&t.config().env).len());
+        assert!(std::ptr::addr_eq(all[0], t.objective()));
+        assert_eq!(t.initial(), &t.default_params()[..]);
+    }
+}

@@ -170,3 +170,95 @@ impl Objective for GaitObjective {
         self.rollout_of(&self.episode(params, scenario_seed, &mut ()))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kestrel_optim::Objective;
+
+    fn objective(env: QuadrupedConfig, section: GaitObjectiveSection) -> GaitObjective {
+        let robot = QuadrupedRobot::aibo(&env).unwrap();
+        GaitObjective::new(robot, env, section)
+    }
+
+    fn ran(distance_m: f32, fell: bool, saturation: f32) -> GaitEpisode {
+        GaitEpisode::Ran(EpisodeMetrics {
+            distance_m,
+            fell,
+            saturation,
+            ..Default::default()
+        })
+    }
+
+    #[test]
+    fn score_is_distance_over_the_full_episode_minus_penalties() {
+        let t = objective(
+            QuadrupedConfig::default(),
+            GaitObjectiveSection {
+                fall_penalty_m_s: 0.5,
+                saturation_penalty_m_s: 1.0,
+                saturation_allowance: 0.1,
+            },
+        );
+        let s = f64::from(t.env_config().episode_s);
+        // 8 s episodes: 2 m is 0.25 m/s, whether or not the episode ran to the end.
+        assert!((t.episode_score(&ran(2.0, false, 0.05)) - 2.0 / s).abs() < 1e-9);
+        assert!((t.episode_score(&ran(2.0, true, 0.05)) - (2.0 / s - 0.5)).abs() < 1e-9);
+        // Saturation counts only above the allowance.
+        let excess = f64::from(0.3f32) - 0.1;
+        assert!((t.episode_score(&ran(2.0, false, 0.3)) - (2.0 / s - excess)).abs() < 1e-9);
+        let invalid = GaitEpisode::Invalid(t.controller(&[f64::NAN; 12]).unwrap_err());
+        assert_eq!(t.episode_score(&invalid), -0.5);
+        assert_eq!(t.rollout_of(&invalid).status, RolloutStatus::Terminated);
+    }
+
+    #[test]
+    fn the_default_objective_has_no_saturation_term() {
+        let t = objective(QuadrupedConfig::default(), GaitObjectiveSection::default());
+        let s = f64::from(t.env_config().episode_s);
+        assert!((t.episode_score(&ran(2.0, false, 0.9)) - 2.0 / s).abs() < 1e-9);
+    }
+
+    #[test]
+    fn pooled_episodes_match_fresh_worlds_on_any_thread_count() {
+        let env = QuadrupedConfig {
+            episode_s: 1.5,
+            ..QuadrupedConfig::default()
+        };
+        let t = objective(env, GaitObjectiveSection::default());
+        // The default gait, and one crouched so low and so fast that it falls: a pooled world
+        // must come back clean from either.
+        let walk = super::super::default_gait(t.robot());
+        let mut stumble = walk.clone();
+        stumble[8] *= 0.3;
+        stumble[9] *= 0.3;
+        stumble[10] *= 0.4;
+        let jobs: Vec<(Vec<f64>, u64)> = (0..6)
+            .map(|i| (if i % 2 == 0 { &walk } else { &stumble }.clone(), i))
+            .collect();
+        let fresh: Vec<Rollout> = jobs
+            .iter()
+            .map(|(p, s)| t.rollout_of(&t.walk(&mut t.env(), p, *s, &mut ())))
+            .collect();
+        // The stumbling gait falls, and its episode stops at once instead of running on.
+        let full = t.env_config().episode_steps() as u64;
+        assert!(
+            fresh.iter().any(|r| r.status == RolloutStatus::Terminated
+                && r.steps > 0
+                && r.steps < full / 2),
+            "no episode fell early: {fresh:?}"
+        );
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let pooled: Vec<Rollout> = pool.install(|| {
+                use rayon::prelude::*;
+                jobs.par_iter().map(|(p, s)| t.rollout(p, *s)).collect()
+            });
+            assert_eq!(pooled, fresh, "{threads} threads");
+        }
+        assert!(t.pool.idle() >= 1, "episodes ran on pooled worlds");
+    }
+}

@@ -127,3 +127,76 @@ impl Task for HoverTask {
         Ok(recorder.finish(self.objective.body()))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Watched;
+    use kestrel_optim::LocalEvaluator;
+
+    fn short_task() -> HoverTask {
+        let mut config = HoverConfig::default();
+        config.env.episode_steps = 60;
+        HoverTask::new(config).unwrap()
+    }
+
+    #[test]
+    fn the_watched_episode_is_the_one_the_search_scores() {
+        let task = short_task();
+        let watched = task.watch(task.initial(), 3).unwrap();
+        let rollout = task.objective().rollout(task.initial(), 3);
+        let rewards: f64 = watched.rows().iter().map(|r| r.reward).sum();
+        assert_eq!(rewards, rollout.episode_return);
+        assert_eq!(watched.rows().len(), 60);
+        assert_eq!(
+            watched.scene().frames.len(),
+            61,
+            "the reset, then every step"
+        );
+        let last = watched.rows().last().unwrap();
+        let squared: f64 = watched
+            .rows
+            .iter()
+            .map(|r| r.x_m * r.x_m + r.y_m * r.y_m + r.z_m * r.z_m)
+            .sum();
+        assert!(last.time_s > 5.9);
+        let recorded = rollout.metrics[metric::SUM_SQUARED_POSITION_M2];
+        assert!((squared - recorded).abs() <= 1e-12 * recorded.max(1.0));
+    }
+
+    #[test]
+    fn a_score_is_the_same_on_any_thread_count_and_counts_crashes() {
+        let task = short_task();
+        let seeds = task.held_out_seeds(6);
+        let one = task.score(&LocalEvaluator::new(1).unwrap(), task.initial(), &seeds);
+        let three = task.score(&LocalEvaluator::new(3).unwrap(), task.initial(), &seeds);
+        assert_eq!(one, three);
+        assert_eq!(one.crashes, 0);
+        // Gains of 1e3 crash the helicopter at once, and the crash penalty is scored.
+        let wild = vec![1e3; 12];
+        let crashed = task.score(&LocalEvaluator::new(2).unwrap(), &wild, &seeds);
+        assert_eq!(crashed.crashes, 6);
+        assert!(
+            crashed.objective < 100.0 * one.objective,
+            "{crashed:?} vs {one:?}"
+        );
+    }
+
+    #[test]
+    fn a_bad_config_is_refused_naming_the_key() {
+        let mut config = HoverConfig::default();
+        config.env.ground_depth_m = 0.1;
+        let e = HoverTask::new(config).err().expect("refused");
+        assert!(
+            matches!(&e, TaskError::Config(k) if k.key == "env.ground_depth_m"),
+            "{e}"
+        );
+        let mut config = HoverConfig::default();
+        config.initial.insert("collective_x".into(), 0.0);
+        let e = HoverTask::new(config).err().expect("refused");
+        assert!(
+            matches!(&e, TaskError::Config(k) if k.key == "initial.collective_x"),
+            "{e}"
+        );
+    }
+}

@@ -1,4 +1,4 @@
-//! Hand checks, run on demand: `cargo test -p kestrel-policies --release --test gait_explore
+//! Hand checks, run on demand: `cargo test -p kestrel-policies --test policies gait_explore
 //! -- --ignored --nocapture`. They print speeds of hand-chosen gaits and rollout cost.
 
 use kestrel_policies::gait::{GaitController, GaitLocus};

@@ -1,9 +1,7 @@
 //! `kestrel inspect` as a user runs it: the real binary on the project's Aibo and on every
 //! file of the shared URDF corpus (`../shared/urdf-corpus`, beside the repository).
 
-mod common;
-
-use common::{kestrel, stderr};
+use crate::common::{kestrel, stderr};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;

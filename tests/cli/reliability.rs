@@ -4,9 +4,7 @@
 //! on), non-finite steps (no params.toml), completed runs (never overwritten unless forced),
 //! and resumes with a different config or an edited URDF (refused).
 
-mod common;
-
-use common::{kestrel, kestrel_command, scratch, stderr, summary};
+use crate::common::{kestrel, kestrel_command, scratch, stderr, summary};
 
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};

@@ -1,9 +1,7 @@
 //! Every estimator on the hover task: the per-estimator configs load and validate, the
 //! lr-action score agrees with finite differences, and `kestrel hover` runs lr-action.
 
-mod common;
-
-use common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, scratch, stderr, summary};
 
 use std::path::Path;
 

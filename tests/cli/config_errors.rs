@@ -2,9 +2,7 @@
 //! naming the file (or `--set`), the key with line and column where the file has it, and what
 //! was expected; never panic, never leave a run directory behind.
 
-mod common;
-
-use common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, scratch, stderr};
 
 use std::path::Path;
 

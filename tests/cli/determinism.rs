@@ -2,9 +2,7 @@
 //! run on another thread count write byte-identical params.toml and history (less the
 //! wall-clock column), and the same summary numbers.
 
-mod common;
-
-use common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, scratch, stderr, summary};
 
 use std::path::Path;
 

@@ -4,9 +4,7 @@
 //! The rendering check needs Debian's chromium (installed by .ci/run). Where it is missing
 //! the test says so and passes, unless KESTREL_REQUIRE_CHROMIUM=1 (set by CI) makes it fail.
 
-mod common;
-
-use common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, scratch, stderr};
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,9 +1,6 @@
 //! Helpers the CLI integration tests share: run the real binary, scratch directories, and
 //! reading what a run wrote.
 
-// Each test file compiles its own copy and uses only some of these.
-#![allow(dead_code)]
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -404,7 +404,7 @@ fn config_keys_defaults_and_errors() {
         beta.validate()
             .unwrap_err()
             .to_string()
-            .starts_with("search.adam_beta2")
+            .starts_with("key `search.adam_beta2`")
     );
     let outside = Search::new(
         SearchConfig::default(),

@@ -261,7 +261,7 @@ fn report_serialises_with_the_documented_keys() {
     }
 }
 
-/// `cargo test -p kestrel-sim --test urdf_corpus -- --ignored --nocapture` prints what the
+/// `cargo test -p kestrel-sim --test sim urdf_corpus -- --ignored --nocapture` prints what the
 /// loader makes of every file, for a human to read.
 #[test]
 #[ignore]

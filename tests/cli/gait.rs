@@ -2,9 +2,7 @@
 //! files. Runs are cut short with `--set` (few iterations, short episodes) so the whole file
 //! takes well under a minute of rollouts.
 
-mod common;
-
-use common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, scratch, stderr, summary};
 
 use std::path::Path;
 use std::process::Output;

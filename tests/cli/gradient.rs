@@ -1,8 +1,6 @@
 //! `kestrel gradient` as a user runs it: the real binary on a study shrunk with `--set`.
 
-mod common;
-
-use common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, scratch, stderr};
 
 use std::process::Output;
 

@@ -1,8 +1,6 @@
 //! `kestrel hover` and `kestrel eval` as a user runs them: the real binary, real files.
 
-mod common;
-
-use common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, scratch, stderr, summary};
 
 use std::path::Path;
 use std::process::Output;

@@ -1,9 +1,7 @@
 //! A gait run is a pure function of its config: for every estimator the gait task takes, a
 //! run on 1 thread and one on 2 write byte-identical params.toml and the same summary numbers.
 
-mod common;
-
-use common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, scratch, stderr, summary};
 
 use std::path::{Path, PathBuf};
 

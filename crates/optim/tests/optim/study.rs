@@ -169,6 +169,6 @@ fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
         bad.validate()
             .unwrap_err()
             .to_string()
-            .starts_with("gradient.estimators")
+            .starts_with("key `gradient.estimators`")
     );
 }

@@ -1,0 +1,5 @@
+//! kestrel-optim's integration tests, one module per concern, in one test binary.
+
+mod gradients;
+mod search;
+mod study;

@@ -1,0 +1,6 @@
+//! kestrel-sim's integration tests, one module per concern, in one test binary.
+
+mod quadruped_env;
+mod urdf_corpus;
+mod urdf_mutations;
+mod urdf_validation;

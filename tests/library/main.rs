@@ -1,0 +1,6 @@
+//! The crates as a library user meets them: physics checked against independent references,
+//! and the README's library example built in a crate of its own.
+
+mod hover_physics;
+mod quadruped_fidelity;
+mod readme_example;
