@@ -33,8 +33,26 @@ pub trait CliTask: Task {
     fn plot(watched: &Self::Watched) -> Result<String, PlotError>;
 }
 
-/// Runs `kestrel <task>` for task `T`.
+/// Makes the evaluator a run's batches go through, once the run's task is built (from
+/// `--config` or from the checkpoint). A distributed evaluator (MPI ranks, Ray actors)
+/// builds the same task in its other processes from `task.config()`, and addresses the
+/// objectives by their place in `task.objectives()`.
+pub type EvaluatorFactory<'a, T> = dyn Fn(&T) -> anyhow::Result<Box<dyn Evaluator>> + 'a;
+
+/// Runs `kestrel <task>` for task `T` on the local rayon pool (`--threads`).
 pub fn run<T: CliTask>(args: &SearchArgs) -> anyhow::Result<()> {
+    run_with::<T>(args, &|_| {
+        Ok(Box::new(LocalEvaluator::from_pool(thread_pool(
+            args.threads,
+        )?)))
+    })
+}
+
+/// [`run`] with the evaluator `evaluator_for` makes.
+pub fn run_with<T: CliTask>(
+    args: &SearchArgs,
+    evaluator_for: &EvaluatorFactory<'_, T>,
+) -> anyhow::Result<()> {
     if args.print_config {
         return start::print_config::<T>(args);
     }
@@ -46,12 +64,13 @@ pub fn run<T: CliTask>(args: &SearchArgs) -> anyhow::Result<()> {
         Some(dir) => start::resume::<T>(dir, args)?,
         None => start::start::<T>(args)?,
     };
-    let evaluator = LocalEvaluator::from_pool(thread_pool(args.threads)?);
+    let evaluator = evaluator_for(&run.task)?;
+    let evaluator = evaluator.as_ref();
     if !args.quiet {
         eprintln!("{}", run.banner(T::NAME, evaluator.threads()));
     }
     let seconds_before = run.recorder.checkpoint().seconds();
-    let finish = search(&mut run, &evaluator, &interrupt, args.quiet)?;
+    let finish = search(&mut run, evaluator, &interrupt, args.quiet)?;
     let total = run.task.search_config().iterations;
     let interrupted = |iterations_done| {
         interrupt.requested().map(|signal| Interrupted {
@@ -67,13 +86,13 @@ pub fn run<T: CliTask>(args: &SearchArgs) -> anyhow::Result<()> {
         run.recorder.write_synced()?;
         return Err(stop.into());
     }
-    let results = finish::evaluate(&run, &evaluator)?;
+    let results = finish::evaluate(&run, evaluator)?;
     // A signal during the evaluation: stop before writing results (a resume redoes it).
     if let Some(stop) = interrupted(total) {
         return Err(stop.into());
     }
     let wall_seconds = seconds_before + started.elapsed().as_secs_f64();
-    finish::write(&run, &evaluator, &results, wall_seconds)?;
+    finish::write(&run, evaluator, &results, wall_seconds)?;
     if !args.quiet {
         finish::report(&run, &results, started.elapsed().as_secs_f64());
     }
