@@ -38,7 +38,7 @@ fn step(c: &mut Criterion) {
     ));
     group.bench_function("standing", |b| b.iter(|| black_box(stand(&mut env))));
     let trot = |env: &mut _| match objective.walk(env, &gait, 0, &mut ()) {
-        GaitEpisode::Ran(m) => m,
+        GaitEpisode::Ran(m, _) => m,
         GaitEpisode::Invalid(e) => panic!("the default gait is valid: {e}"),
     };
     group.throughput(Throughput::Elements(trot(&mut env).steps as u64 * substeps));

@@ -51,6 +51,8 @@ struct Round {
     cpu_nt: Option<f64>,
     gait_cpu_1t: Option<f64>,
     gait_cpu_nt: Option<f64>,
+    /// Seconds of search to a 0.43 m/s gait, and the iteration that measured it.
+    to_target: Option<(f64, u64)>,
 }
 
 /// What every round measures on: the worlds, objectives and evaluators, built once.
@@ -151,6 +153,7 @@ impl Fixtures {
         r.quad_stand = quad::steps_per_s(&mut self.walker, QUAD_EPISODES, |env, seed| {
             quad::stand(gait, env, params, seed)
         });
+        r.to_target = quad::seconds_to_target(&self.all)?;
         Ok(r)
     }
 }

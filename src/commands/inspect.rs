@@ -1,9 +1,84 @@
-//! `kestrel inspect ROBOT.urdf`: what the loader made of a URDF.
+//! `kestrel inspect ROBOT.urdf`: what the loader made of a URDF, and for a quadruped what
+//! `kestrel gait` derives from it with the default settings (servos and PD gains, the
+//! default gait, the search's scales and bounds).
 
-use kestrel_sim::urdf::{LoadOptions, inspect};
+use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus};
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
+use kestrel_sim::urdf::{self, LoadOptions, RobotReport};
+use serde::Serialize;
 
 use crate::cli::InspectArgs;
 use crate::error::InputError;
+
+/// One leg joint's servo as the simulation runs it.
+#[derive(Debug, Serialize)]
+struct ServoReport {
+    joint: String,
+    effort_nm: f32,
+    velocity_rad_s: f32,
+    damping_nms: f32,
+    kp: f32,
+    kd: f32,
+}
+
+/// What the gait task derives from a quadruped's URDF under the default config.
+#[derive(Debug, Serialize)]
+struct Derived {
+    leg_length_m: f32,
+    servos: Vec<ServoReport>,
+    default_gait: serde_json::Map<String, serde_json::Value>,
+    scales: serde_json::Map<String, serde_json::Value>,
+    lower_bounds: serde_json::Map<String, serde_json::Value>,
+    upper_bounds: serde_json::Map<String, serde_json::Value>,
+}
+
+/// The report: the loader's, and what was derived where the robot is a quadruped.
+#[derive(Debug, Serialize)]
+struct Report {
+    #[serde(flatten)]
+    robot: RobotReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    derived: Option<Derived>,
+}
+
+fn named(values: impl IntoIterator<Item = f64>) -> serde_json::Map<String, serde_json::Value> {
+    GAIT_PARAM_NAMES
+        .iter()
+        .zip(values)
+        .map(|(name, v)| ((*name).to_owned(), serde_json::json!(v)))
+        .collect()
+}
+
+/// The derivations of `kestrel gait`'s defaults for `model`, if it walks (four legs found and
+/// servos it can use).
+fn derive(model: urdf::RobotModel) -> Option<Derived> {
+    let robot = QuadrupedRobot::from_model(model, &QuadrupedConfig::default()).ok()?;
+    let legs = &robot.legs;
+    let servos = legs
+        .legs
+        .iter()
+        .flat_map(|leg| leg.joints)
+        .zip(&robot.servos)
+        .map(|(j, s)| ServoReport {
+            joint: robot.model.joints[j].name.clone(),
+            effort_nm: s.effort,
+            velocity_rad_s: s.velocity,
+            damping_nms: s.damping,
+            kp: s.kp,
+            kd: s.kd,
+        })
+        .collect();
+    let widen = |a: [f32; 12]| a.map(f64::from);
+    let (lower, upper) = GaitLocus::bounds_for(legs);
+    Some(Derived {
+        leg_length_m: legs.leg_length(),
+        servos,
+        default_gait: named(widen(GaitLocus::default_for(legs).to_array())),
+        scales: named(GaitLocus::search_scale(f64::from(legs.leg_length()))),
+        lower_bounds: named(widen(lower)),
+        upper_bounds: named(widen(upper)),
+    })
+}
 
 /// Runs `kestrel inspect`.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
@@ -11,17 +86,30 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
         repair: args.repair,
         recompute_inertia: args.recompute_inertia,
     };
-    let report = inspect(&args.urdf, &options).map_err(|e| InputError::new(e.to_string()))?;
+    let model = urdf::load(&args.urdf, &options).map_err(|e| InputError::new(e.to_string()))?;
+    let robot = RobotReport::from_model(&model);
+    let derived = if robot.legs.len() == 4 {
+        derive(model)
+    } else {
+        None
+    };
+    let report = Report { robot, derived };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(());
+    } else {
+        print_report(&report);
     }
-    println!("robot   {}", report.name);
-    println!("links   {}", report.links);
-    println!("joints  {}", report.joints);
-    println!("mass    {:.3} kg", report.mass_kg);
-    println!("legs    {}", report.legs.len());
-    for leg in &report.legs {
+    Ok(())
+}
+
+fn print_report(report: &Report) {
+    let r = &report.robot;
+    println!("robot   {}", r.name);
+    println!("links   {}", r.links);
+    println!("joints  {}", r.joints);
+    println!("mass    {:.3} kg", r.mass_kg);
+    println!("legs    {}", r.legs.len());
+    for leg in &r.legs {
         println!(
             "  {:<12} joints {}  foot {}",
             leg.name,
@@ -29,8 +117,39 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
             leg.foot
         );
     }
-    for w in &report.warnings {
+    if let Some(d) = &report.derived {
+        print_derived(d);
+    }
+    for w in &r.warnings {
         println!("warning: {w}");
     }
-    Ok(())
+}
+
+fn print_derived(d: &Derived) {
+    println!(
+        "derived for kestrel gait (default config), leg length {:.3} m:",
+        d.leg_length_m
+    );
+    println!(
+        "  servo                    effort N m  speed rad/s  damping    kp N m/rad  kd N m s/rad"
+    );
+    for s in &d.servos {
+        println!(
+            "  {:<24} {:>10.3} {:>12.2} {:>9.4} {:>12.2} {:>13.4}",
+            s.joint, s.effort_nm, s.velocity_rad_s, s.damping_nms, s.kp, s.kd
+        );
+    }
+    println!("  gait parameter           default      scale        lower        upper");
+    for name in GAIT_PARAM_NAMES {
+        let show =
+            |m: &serde_json::Map<String, serde_json::Value>| m[name].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "  {:<24} {:>8.4} {:>10.4} {:>12.4} {:>12.4}",
+            name,
+            show(&d.default_gait),
+            show(&d.scales),
+            show(&d.lower_bounds),
+            show(&d.upper_bounds)
+        );
+    }
 }

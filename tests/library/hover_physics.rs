@@ -1,17 +1,60 @@
-//! The rapier helicopter against an independent integration of the published equations.
+//! The rapier helicopter against the published model.
+//!
+//! Two references, both f64 and without rapier, flying from a 2 m offset with a 5 degree
+//! roll in calm air:
+//! - the published model *as published*: explicit Euler at the 0.01 s substep (position
+//!   advanced with the old velocity, attitude with the old rate) flown by the weak baseline's
+//!   own formula (the -2q small-angle form). This is the independent check. kestrel differs
+//!   from it by design in three ways: rapier integrates semi-implicitly (the new velocity
+//!   moves the body), it adds the gyroscopic term of the airframe's inertia that the crude
+//!   model leaves out, and kestrel's controller uses the exact rotation vector where the
+//!   baseline uses -2q; and rapier's bodies are f32. Together that is a few millimetres over
+//!   60 s, which is what the tolerance allows.
+//! - the same equations integrated in rapier's own order (semi-implicit Euler) and flown by
+//!   kestrel's controller: not independent, but it shows that the forces are applied as the
+//!   model says (what is left, the gyroscopic term and f32, is 4e-5 m here), so the
+//!   millimetres above are the order of integration and the controller's mapping.
 
 use kestrel::policies::HoverController;
 use kestrel::sim::Env;
 use kestrel::sim::helicopter::{
-    FlightState, HelicopterBody, HoverEnv, HoverEnvConfig, Integrator, XCellModel,
+    FlightState, HelicopterBody, HoverAction, HoverEnv, HoverEnvConfig, HoverObservation,
+    Integrator, XCellModel,
 };
 use nalgebra::{UnitQuaternion, Vector3};
 
-/// The published model integrated on its own (semi-implicit Euler at the substep rate,
-/// f64, no rapier): the weak baseline from `config`'s start, noise and wind off.
-fn reference_positions(config: &HoverEnvConfig, steps: usize) -> Vec<Vector3<f64>> {
+/// How a reference advances the state over one substep.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Order {
+    /// The published code's: everything from the state at the start of the substep.
+    Explicit,
+    /// rapier's: velocities first, then positions from the new velocities.
+    SemiImplicit,
+}
+
+/// The weak baseline's published formula (Abbeel, Coates and Ng), clipped.
+fn published_weak_baseline(o: &HoverObservation) -> HoverAction {
+    let [u, v, w] = o.body_velocity;
+    let [ex, ey, ez] = o.body_position_error;
+    let [qx, qy, qz] = o.quaternion_xyz;
+    [
+        -0.0196 * ey - 0.0367 * v - 0.7475 * qx + 0.02,
+        -0.0185 * ex - 0.0322 * u + 0.7904 * qy,
+        -0.1969 * qz,
+        0.0513 * ez + 0.1348 * w + 0.23,
+    ]
+    .map(|c| c.clamp(-1.0, 1.0))
+}
+
+/// The published model integrated on its own (f64, no rapier) in `order`, flown by
+/// `controller` from `config`'s start, noise and wind off.
+fn reference_positions(
+    config: &HoverEnvConfig,
+    steps: usize,
+    order: Order,
+    controller: impl Fn(&HoverObservation) -> HoverAction,
+) -> Vec<Vector3<f64>> {
     let model = XCellModel::default();
-    let controller = HoverController::weak_baseline();
     let [roll, pitch, yaw] = config.start_rpy_deg.map(f64::to_radians);
     let mut s = FlightState {
         position_error: Vector3::from(config.start_offset_m),
@@ -22,7 +65,7 @@ fn reference_positions(config: &HoverEnvConfig, steps: usize) -> Vec<Vector3<f64
     let gravity = Vector3::new(0.0, 0.0, model.gravity);
     let mut out = Vec::with_capacity(steps);
     for _ in 0..steps {
-        let action = controller.action(&s.observe());
+        let action = controller(&s.observe());
         for _ in 0..config.substeps {
             let body_vel = s.attitude.inverse() * s.velocity;
             let (lin, ang) = model.accelerations(
@@ -32,10 +75,16 @@ fn reference_positions(config: &HoverEnvConfig, steps: usize) -> Vec<Vector3<f64
                 action,
                 &[0.0; 6],
             );
-            s.velocity += (s.attitude * Vector3::from(lin) + gravity) * dt;
+            let acceleration = s.attitude * Vector3::from(lin) + gravity;
+            let (velocity, rate) = (s.velocity, s.body_rate);
+            s.velocity += acceleration * dt;
             s.body_rate += Vector3::from(ang) * dt;
-            s.position_error += s.velocity * dt;
-            s.attitude *= UnitQuaternion::from_scaled_axis(s.body_rate * dt);
+            let (moving, turning) = match order {
+                Order::Explicit => (velocity, rate),
+                Order::SemiImplicit => (s.velocity, s.body_rate),
+            };
+            s.position_error += moving * dt;
+            s.attitude *= UnitQuaternion::from_scaled_axis(turning * dt);
         }
         out.push(s.position_error);
     }
@@ -67,23 +116,43 @@ fn calm_offset_start(integrator: Integrator) -> HoverEnvConfig {
     config
 }
 
+/// The largest distance between two position histories, m.
+fn worst_difference(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max)
+}
+
 #[test]
-fn rapier_matches_the_published_equations_within_10_cm_over_60_s() {
+fn rapier_matches_the_published_model_as_published_within_2_cm_over_60_s() {
     for integrator in [Integrator::Direct, Integrator::Pipeline] {
         let config = calm_offset_start(integrator);
         let steps = config.episode_steps as usize;
-        let reference = reference_positions(&config, steps);
+        let published =
+            reference_positions(&config, steps, Order::Explicit, published_weak_baseline);
         let rapier = rapier_positions(&config, steps);
-        let worst = reference
-            .iter()
-            .zip(&rapier)
-            .map(|(a, b)| (a - b).norm())
-            .fold(0.0, f64::max);
-        eprintln!("{integrator:?}: worst position difference over 60 s: {worst:.2e} m");
-        assert!(worst < 0.1, "{integrator:?}: {worst} m");
+        let worst = worst_difference(&published, &rapier);
+        // Printed for the README (`--nocapture`).
+        println!("{integrator:?}: worst difference from the published model: {worst:.2e} m");
+        assert!(worst < 0.02, "{integrator:?}: {worst} m");
         // The flight is not trivial: the controller really moves the helicopter back.
-        assert!(reference[0].norm() > 1.9 && reference[steps - 1].norm() < 1.0);
+        assert!(published[0].norm() > 1.9 && published[steps - 1].norm() < 1.0);
     }
+}
+
+#[test]
+fn rapier_integrates_the_model_as_a_semi_implicit_euler_does() {
+    let config = calm_offset_start(Integrator::Direct);
+    let steps = config.episode_steps as usize;
+    let controller = HoverController::weak_baseline();
+    let same_order = reference_positions(&config, steps, Order::SemiImplicit, |o| {
+        controller.action(o)
+    });
+    let worst = worst_difference(&same_order, &rapier_positions(&config, steps));
+    println!("worst difference from the semi-implicit reference: {worst:.2e} m");
+    // What is left: the gyroscopic term and f32.
+    assert!(worst < 1e-3, "{worst} m");
 }
 
 #[test]

@@ -101,15 +101,20 @@ impl GaitLocus {
         Self::default().scaled(leg_length_m / AIBO_LEG_LENGTH_M)
     }
 
-    /// The default gait for a robot's legs: scaled to their mean straight-leg length, then,
-    /// if some foot target falls outside that robot's workspace (joint limits and segment
-    /// lengths differ between robots of the same leg length), fitted into it: the body raised
-    /// in 2 mm steps (up to 95% of the leg length) and, failing that, the steps made smaller,
+    /// The default gait for a robot's legs: scaled to their mean straight-leg length, the
+    /// feet set out from the hips as far as the legs are at q = 0 (a leg whose thigh is
+    /// offset from its hip joint stands under the thigh, not under the hip), then, if some
+    /// foot target falls outside that robot's workspace (joint limits and segment lengths
+    /// differ between robots of the same leg length), fitted into it: the body raised in
+    /// 2 mm steps (up to 95% of the leg length) and, failing that, the steps made smaller,
     /// until every target over a period is reachable within 0.5 mm. Without such a fit, the
     /// reachable-best one found.
     pub fn default_for(legs: &Legs) -> Self {
         let length = legs.leg_length();
-        let base = Self::default_for_leg_length(length);
+        let mut base = Self::default_for_leg_length(length);
+        let [front, rear] = natural_outward_offsets(legs);
+        base.front_locus_y += front;
+        base.rear_locus_y += rear;
         let mut best = (worst_ik_error(legs, &base, 40), base);
         for step_scale in [1.0, 0.8, 0.6] {
             let mut locus = base;
@@ -258,6 +263,18 @@ impl GaitLocus {
         (lower, upper)
     }
 
+    /// [`bounds`](Self::bounds) for a robot's legs: the lateral bounds moved out with the
+    /// legs' [natural outward offsets](natural_outward_offsets), as the default gait is.
+    pub fn bounds_for(legs: &Legs) -> ([Real; 12], [Real; 12]) {
+        let (mut lower, mut upper) = Self::bounds(legs.leg_length());
+        let [front, rear] = natural_outward_offsets(legs);
+        for (i, offset) in [(2, front), (5, rear)] {
+            lower[i] += offset;
+            upper[i] += offset;
+        }
+        (lower, upper)
+    }
+
     /// Each parameter's search scale for a robot with legs `leg_length_m` long: the unit of
     /// perturbations and steps (metres for lengths, seconds for the period), the Aibo's
     /// scaled by leg length (the period by its square root).
@@ -316,6 +333,24 @@ impl GaitLocus {
     pub fn in_stance(&self, phase: Real) -> bool {
         phase.rem_euclid(1.0) < self.duty_factor
     }
+}
+
+/// How far out from its hip each leg's foot is at q = 0, mean over the front and over the
+/// rear legs, m (outward: away from the body's midline).
+pub fn natural_outward_offsets(legs: &Legs) -> [Real; 2] {
+    let mut sums = [0.0; 2];
+    for leg in &legs.legs {
+        let foot = legs
+            .frame
+            .from_base(leg.chain.foot_position([0.0; 3]) - leg.chain.hip());
+        let outward = if leg.position.is_left() {
+            foot.y
+        } else {
+            -foot.y
+        };
+        sums[usize::from(!leg.position.is_front())] += 0.5 * outward;
+    }
+    sums
 }
 
 /// The largest IK error over `samples` instants of one period of `locus` on `legs`, m.
@@ -424,6 +459,25 @@ impl GaitController {
             out[3 * l..3 * l + 3].copy_from_slice(&sol.q);
         }
         out
+    }
+
+    /// The fastest each joint is commanded to move over one period, rad/s: finite
+    /// differences of the joint targets at `samples` instants of the period (the same IK,
+    /// warm-started as in an episode). What the loci ask of the servos, before any physics.
+    pub fn peak_target_speeds(&self, samples: usize) -> [Real; 12] {
+        let mut c = self.clone();
+        c.reset();
+        let dt = self.locus.period / samples.max(1) as Real;
+        let mut previous = c.targets(0.0);
+        let mut peak: [Real; 12] = [0.0; 12];
+        for k in 1..=samples.max(1) {
+            let q = c.targets(k as Real * dt);
+            for ((p, now), before) in peak.iter_mut().zip(q).zip(previous) {
+                *p = (*p).max(((now - before) / dt).abs());
+            }
+            previous = q;
+        }
+        peak
     }
 
     /// The largest IK error since the last reset, m: how far the loci leave the workspace.

@@ -17,8 +17,8 @@ use kestrel_config::KeyError;
 use rand::RngExt;
 use rapier3d::prelude::*;
 
-pub use build::{BodyShapes, Servo};
-pub use config::{FallConfig, QuadrupedConfig, ServoConfig};
+pub use build::{AUTO_KP_ERROR_RAD, BodyShapes, Servo};
+pub use config::{FallConfig, Gain, QuadrupedConfig, ServoConfig};
 pub use geometry::walking_direction;
 
 use crate::env::{Env, Step};
@@ -407,8 +407,6 @@ impl QuadrupedEnv {
     // Joint i indexes four parallel arrays (targets, servos, links, dofs).
     #[allow(clippy::needless_range_loop)]
     fn drive(&mut self, targets: &[Real; 12]) {
-        let kp = self.config.kp;
-        let kd = self.config.kd;
         let servo_line = self.config.servo.enabled;
         let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
             return;
@@ -426,7 +424,7 @@ impl QuadrupedEnv {
             } else {
                 q
             };
-            let torque = kp * (target - q) - kd * v;
+            let torque = s.kp * (target - q) - s.kd * v;
             // A DC servo's torque falls with back-EMF when driving along the motion; braking
             // against it keeps the full stall torque.
             let available = if servo_line && torque * v > 0.0 {
@@ -445,7 +443,7 @@ impl QuadrupedEnv {
             self.acc.joint_substeps += 1;
             link.joint
                 .data
-                .set_motor_position(JointAxis::AngX, target, kp, kd)
+                .set_motor_position(JointAxis::AngX, target, s.kp, s.kd)
                 .set_motor_max_force(JointAxis::AngX, available);
         }
     }

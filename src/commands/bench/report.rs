@@ -22,6 +22,9 @@ struct Series {
     gait_efficiency: Vec<f64>,
     cpu_efficiency: Option<Vec<f64>>,
     gait_cpu_efficiency: Option<Vec<f64>>,
+    /// Seconds to the target gait, in rounds that reached it.
+    to_target: Vec<f64>,
+    to_target_iterations: Vec<Option<u64>>,
 }
 
 impl Series {
@@ -55,6 +58,11 @@ impl Series {
             gait_efficiency: rounds.iter().map(|r| r.gait_nt / (n * r.gait_1t)).collect(),
             cpu_efficiency: cpu_ratio(|r| (r.cpu_1t, r.cpu_nt)),
             gait_cpu_efficiency: cpu_ratio(|r| (r.gait_cpu_1t, r.gait_cpu_nt)),
+            to_target: rounds
+                .iter()
+                .filter_map(|r| r.to_target.map(|t| t.0))
+                .collect(),
+            to_target_iterations: rounds.iter().map(|r| r.to_target.map(|t| t.1)).collect(),
         }
     }
 
@@ -72,6 +80,10 @@ impl Series {
             "gait_parallel_efficiency": median(&self.gait_efficiency),
             "parallel_cpu_efficiency": self.cpu_efficiency.as_deref().map(median),
             "gait_parallel_cpu_efficiency": self.gait_cpu_efficiency.as_deref().map(median),
+            // Only when every round reached the target: a median of the lucky rounds would
+            // flatter.
+            "gait_seconds_to_0_43": (self.to_target.len() == self.to_target_iterations.len())
+                .then(|| median(&self.to_target)),
         })
     }
 
@@ -89,11 +101,17 @@ impl Series {
             "gait_parallel_efficiency": self.gait_efficiency,
             "parallel_cpu_efficiency": self.cpu_efficiency,
             "gait_parallel_cpu_efficiency": self.gait_cpu_efficiency,
+            "gait_seconds_to_0_43": self.to_target,
+            "gait_iterations_to_0_43": self.to_target_iterations,
         })
     }
 }
 
-const NOTES: [&str; 5] = [
+const NOTES: [&str; 6] = [
+    "gait_seconds_to_0_43: wall seconds of search of configs/gait.toml (built in) on the \
+     bundled Aibo, on all threads, until the current gait's mean forward speed on the \
+     iteration's scenarios first reaches 0.43 m/s without a fall, that iteration included \
+     (checkpoint writes excluded); null unless every round reached it",
     "parallel_cpu_efficiency: CPU seconds per rollout on 1 thread over those on n threads \
      (Linux schedstat); unlike the wall-clock efficiency it does not depend on other jobs \
      taking cores; it is an upper bound on the wall-clock figure of an idle machine (which \
@@ -129,6 +147,8 @@ fn settings(f: &Fixtures, rounds: u16) -> Value {
         "quad_episode_s": round6(quad.episode_s),
         "quad_episodes_per_round": QUAD_EPISODES,
         "gait_batch_rollouts": GAIT_BATCH_ROLLOUTS,
+        "time_to_gait_config": "configs/gait.toml",
+        "time_to_gait_target_m_s": super::quad::TARGET_SPEED_M_S,
     })
 }
 
@@ -234,6 +254,10 @@ pub(super) fn print_table(out: &Value, threads: usize) {
             "  gait rollouts, {threads} threads   {:>12.2} /s        (parallel efficiency {:.3})",
             f("gait_rollouts_per_s_nt"),
             f("gait_parallel_efficiency")
+        ),
+        format!(
+            "  search to a 0.43 m/s gait  {:>12.1} s         (configs/gait.toml, {threads} threads)",
+            f("gait_seconds_to_0_43")
         ),
         format!(
             "  CPU time per rollout, 1 thread over {threads} threads: hover {:.3}, gait {:.3}",

@@ -2,7 +2,7 @@
 //! -- --ignored --nocapture`. They print speeds of hand-chosen gaits and rollout cost.
 
 use kestrel_policies::gait::{GaitController, GaitLocus};
-use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv};
+use kestrel_sim::quadruped::{EpisodeMetrics, Gain, QuadrupedConfig, QuadrupedEnv};
 use kestrel_sim::run_episode;
 
 fn aibo() -> String {
@@ -40,8 +40,8 @@ fn grid() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(0.001);
     let config = QuadrupedConfig {
-        kp,
-        kd,
+        kp: Gain::Value(kp),
+        kd: Gain::Value(kd),
         armature,
         ..Default::default()
     };
@@ -111,8 +111,14 @@ fn config_from_env() -> QuadrupedConfig {
     };
     let d = QuadrupedConfig::default();
     QuadrupedConfig {
-        kp: get("KP", d.kp),
-        kd: get("KD", d.kd),
+        kp: std::env::var("KP")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .map_or(d.kp, Gain::Value),
+        kd: std::env::var("KD")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .map_or(d.kd, Gain::Value),
         armature: get("ARM", d.armature),
         ..d
     }

@@ -14,7 +14,7 @@ use rapier3d::geometry::{ColliderBuilder, ColliderHandle, ColliderSet};
 use rapier3d::math::{Pose, Real, Vector};
 use rapier3d::prelude::MassProperties;
 
-use super::config::QuadrupedConfig;
+use super::config::{Gain, QuadrupedConfig};
 use crate::urdf::{Geometry, Legs, RobotModel, UrdfError};
 
 /// The servo of one leg joint, after URDF values and config overrides.
@@ -28,7 +28,14 @@ pub struct Servo {
     pub damping: Real,
     /// Position limits, rad.
     pub limits: [Real; 2],
+    /// PD position gain, N m/rad.
+    pub kp: Real,
+    /// PD velocity gain, N m s/rad.
+    pub kd: Real,
 }
+
+/// The joint error at which an `auto` position gain asks for the servo's whole effort, rad.
+pub const AUTO_KP_ERROR_RAD: Real = 0.1;
 
 /// The rapier sets of one robot (no ground), cloneable.
 #[derive(Clone)]
@@ -162,7 +169,10 @@ pub(crate) fn servos(
         velocity: 0.0,
         damping: 0.0,
         limits: [0.0; 2],
+        kp: 0.0,
+        kd: 0.0,
     }; 12];
+    let inertias = leg_inertias(model, legs, config.armature);
     let mass = model.mass();
     let leg_len = legs.leg_length();
     let effort_ref = 1.2 * (mass * leg_len) / (1.51 * 0.1301);
@@ -223,15 +233,67 @@ pub(crate) fn servos(
                     ));
                 }
             }
+            let (kp, kd) = gains(config, effort, inertias[3 * l + k]);
             out[3 * l + k] = Servo {
                 effort,
                 velocity,
                 damping,
                 limits: leg.chain.limits[k],
+                kp,
+                kd,
             };
         }
     }
     Ok(out)
+}
+
+/// A joint's PD gains: the config's, or derived from its servo's `effort` and the leg's
+/// `inertia` about it (armature included).
+fn gains(config: &QuadrupedConfig, effort: Real, inertia: Real) -> (Real, Real) {
+    let kp = match config.kp {
+        Gain::Value(v) => v,
+        Gain::Auto => effort / AUTO_KP_ERROR_RAD,
+    };
+    let kd = match config.kd {
+        Gain::Value(v) => v,
+        Gain::Auto => 2.0 * (kp * inertia).sqrt(),
+    };
+    (kp, kd)
+}
+
+/// Each leg joint's inertia about its own axis at q = 0, kg m^2: the bodies it moves (its
+/// own and the ones further out) plus the rotor `armature`.
+fn leg_inertias(model: &RobotModel, legs: &Legs, armature: Real) -> [Real; 12] {
+    let (group, pose) = sim_groups(model, legs);
+    let members = |g: usize| -> Vec<(usize, Pose)> {
+        (0..model.links.len())
+            .filter(|l| group[*l] == g)
+            .map(|l| (l, pose[l]))
+            .collect()
+    };
+    let mut out = [armature; 12];
+    for (l, leg) in legs.legs.iter().enumerate() {
+        // The three bodies' poses and mass properties in the base frame at q = 0.
+        let mut frames = [Pose::IDENTITY; 3];
+        let mut bodies = Vec::with_capacity(3);
+        let mut parent_pose = Pose::IDENTITY;
+        for k in 0..3 {
+            let j = &model.joints[leg.joints[k]];
+            frames[k] = parent_pose * pose[j.parent] * j.origin;
+            bodies.push(mass_of(model, &members(1 + 3 * l + k)).transform_by(&frames[k]));
+            parent_pose = frames[k];
+        }
+        for k in 0..3 {
+            let axis = frames[k].rotation * model.joints[leg.joints[k]].axis;
+            let pivot = frames[k].translation;
+            for body in &bodies[k..] {
+                let lever = (body.local_com - pivot).cross(axis);
+                let spin = axis.dot(body.reconstruct_inertia_matrix() * axis);
+                out[3 * l + k] += spin + body.mass() * lever.length_squared();
+            }
+        }
+    }
+    out
 }
 
 fn mass_of(model: &RobotModel, links: &[(usize, Pose)]) -> MassProperties {
@@ -383,7 +445,7 @@ pub(crate) fn build_sets(
                 .local_frame2(basis)
                 .limits(JointAxis::AngX, servo.limits)
                 .motor_model(JointAxis::AngX, MotorModel::ForceBased)
-                .motor_position(JointAxis::AngX, 0.0, config.kp, config.kd)
+                .motor_position(JointAxis::AngX, 0.0, servo.kp, servo.kd)
                 .motor_max_force(JointAxis::AngX, servo.effort)
                 .contacts_enabled(false)
                 .build();

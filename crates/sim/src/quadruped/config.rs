@@ -56,6 +56,64 @@ impl Default for ServoConfig {
     }
 }
 
+/// A PD gain of the leg servos: derived from the robot (`"auto"`), or one number for every
+/// leg joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Gain {
+    /// Derived per joint from the URDF (see [`Servo`](super::Servo)'s `kp` and `kd`).
+    Auto,
+    /// The same value on every leg joint.
+    Value(Real),
+}
+
+impl Serialize for Gain {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Gain::Auto => serializer.serialize_str("auto"),
+            Gain::Value(v) => serializer.serialize_f32(*v),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Gain {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct GainVisitor;
+        impl serde::de::Visitor<'_> for GainVisitor {
+            type Value = Gain;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("\"auto\" or a number")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Gain, E> {
+                match v {
+                    "auto" => Ok(Gain::Auto),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Gain, E> {
+                Ok(Gain::Value(v as Real))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Gain, E> {
+                Ok(Gain::Value(v as Real))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Gain, E> {
+                Ok(Gain::Value(v as Real))
+            }
+        }
+        deserializer.deserialize_any(GainVisitor)
+    }
+}
+
+impl Gain {
+    /// Checks a given value; `auto` is always valid.
+    fn validate(self, key: &str, zero_allowed: bool) -> Result<(), KeyError> {
+        match self {
+            Gain::Auto => Ok(()),
+            Gain::Value(v) if zero_allowed => non_negative(key, v),
+            Gain::Value(v) => positive(key, v),
+        }
+    }
+}
+
 /// When an episode counts as a fall.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
@@ -85,10 +143,12 @@ pub struct QuadrupedConfig {
     pub solver_iterations: usize,
     /// Physics steps per control step (one `Env::step`).
     pub control_substeps: usize,
-    /// PD position gain of the joint motors, N m/rad (force-based: physical units).
-    pub kp: Real,
-    /// PD velocity gain of the joint motors, N m s/rad.
-    pub kd: Real,
+    /// PD position gain of the joint motors, N m/rad (force-based: physical units), or
+    /// `auto`: each joint's servo effort at a 0.1 rad error.
+    pub kp: Gain,
+    /// PD velocity gain of the joint motors, N m s/rad, or `auto`: each joint critically
+    /// damped (2 sqrt(kp I), I the leg's inertia about the joint plus the armature).
+    pub kd: Gain,
     /// Rotor armature (reflected inertia) added on every leg joint, kg m^2.
     pub armature: Real,
     /// The servo model.
@@ -116,8 +176,8 @@ impl Default for QuadrupedConfig {
             dt: 0.005,
             solver_iterations: 1,
             control_substeps: 2,
-            kp: 12.0,
-            kd: 0.1,
+            kp: Gain::Value(12.0),
+            kd: Gain::Value(0.1),
             armature: 0.001,
             servo: ServoConfig::default(),
             terrain: TerrainConfig::Flat,
@@ -148,8 +208,8 @@ impl QuadrupedConfig {
             "control_substeps",
             || format!("must be 1 to 100 (got {})", self.control_substeps),
         )?;
-        positive("kp", self.kp)?;
-        non_negative("kd", self.kd)?;
+        self.kp.validate("kp", false)?;
+        self.kd.validate("kd", true)?;
         non_negative("armature", self.armature)?;
         self.servo.validate().map_err(|e| e.within("servo"))?;
         self.terrain.validate().map_err(|e| e.within("terrain"))?;

@@ -1,7 +1,9 @@
 //! The quadruped env on the project's Aibo: standing, damping, falls, divergence, config.
 
 use kestrel_sim::Env;
-use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation};
+use kestrel_sim::quadruped::{
+    EpisodeMetrics, Gain, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation,
+};
 use kestrel_sim::terrain::TerrainConfig;
 use kestrel_sim::urdf::ForwardAxis;
 
@@ -84,8 +86,8 @@ fn nan_targets_do_not_panic_and_huge_gains_end_as_failures() {
     let m = run_episode(&mut e, 0, |_| [f32::NAN; 12]);
     assert!(m.time_s > 0.0);
     let mut e = env(QuadrupedConfig {
-        kp: 1e6,
-        kd: 1e6,
+        kp: Gain::Value(1e6),
+        kd: Gain::Value(1e6),
         episode_s: 1.0,
         ..Default::default()
     });
@@ -223,5 +225,39 @@ fn body_shapes_and_poses_follow_the_simulated_bodies() {
     for (l, leg) in e.robot().legs.legs.iter().enumerate() {
         let foot = poses[3 + 3 * l].transform_point(leg.chain.foot);
         assert!(foot.z - leg.foot_radius < 0.01, "leg {l}: foot at {foot:?}");
+    }
+}
+
+#[test]
+#[ignore]
+fn print_derived_servos() {
+    for urdf in [
+        aibo(),
+        "/work/shared/urdf-corpus/unitree_a1.urdf".into(),
+        "/work/shared/urdf-corpus/unitree_go2.urdf".into(),
+        "/work/shared/urdf-corpus/stanford_pupper_v2b_floating.urdf".into(),
+        "/work/shared/urdf-corpus/aibo_ers7_dkotfis.urdf".into(),
+        format!(
+            "{}/../../assets/industrial_quadruped.urdf",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    ] {
+        let config = QuadrupedConfig {
+            kp: Gain::Auto,
+            kd: Gain::Auto,
+            ..Default::default()
+        };
+        let robot = kestrel_sim::quadruped::QuadrupedRobot::load(&urdf, &config).unwrap();
+        println!(
+            "{urdf}: mass {:.2} leg {:.3}",
+            robot.model.mass(),
+            robot.legs.leg_length()
+        );
+        for s in &robot.servos[..3] {
+            println!(
+                "   effort {:.2} vel {:.2} damp {:.4} kp {:.2} kd {:.3}",
+                s.effort, s.velocity, s.damping, s.kp, s.kd
+            );
+        }
     }
 }

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use kestrel_config::check::{non_negative, within};
+use kestrel_config::check::{non_negative, positive, within};
 use kestrel_config::file::resolve;
 use kestrel_config::{ConfigFile, ConfigKind, KeyError};
 use kestrel_optim::SearchConfig;
@@ -31,8 +31,18 @@ impl Default for GaitRobotSection {
 
 /// `[objective]`: how an episode is scored for the search.
 ///
-/// Score = forward distance / `env.episode_s` - `fall_penalty_m_s` if it fell
-/// - `saturation_penalty_m_s` x (saturation - `saturation_allowance`, when positive).
+/// Score = forward distance / episode length - `fall_penalty_m_s` if it fell
+/// - `saturation_penalty_m_s` x (saturation - `saturation_allowance`, when positive)
+/// - `slip_penalty` x (loaded-foot slip - `slip_allowance_m_s`, when positive)
+/// - `servo_demand_penalty_m_s` x (servo demand - `servo_demand_allowance`, when positive),
+///
+/// where the servo demand is the gait's peak commanded joint speed over the servo's no-load
+/// speed ([`servo_demand`](super::objective::servo_demand)): loci whose swing asks the
+/// servos for more speed than they have saturate them however the episode goes.
+///
+/// The search's episodes last `search_episode_s` (held-out episodes and the robustness
+/// sweep `env.episode_s`): a shorter episode ranks gaits as the long one does
+/// (tests/library/episode_length.rs) at a fraction of the cost.
 ///
 /// Why a saturation term: without it the search drives the loci faster than the servos can
 /// follow (swing feet commanded at several times the servo speed limit), the motors saturate
@@ -49,6 +59,18 @@ pub struct GaitObjectiveSection {
     pub saturation_penalty_m_s: f64,
     /// Saturation fraction allowed without penalty, in [0, 1].
     pub saturation_allowance: f64,
+    /// Subtracted per m/s of loaded-foot slip above the allowance (dimensionless: m/s of
+    /// score per m/s of slip). 0: off.
+    pub slip_penalty: f64,
+    /// Loaded-foot slip allowed without penalty, m/s.
+    pub slip_allowance_m_s: f64,
+    /// Subtracted per unit of servo demand above the allowance, m/s. 0: off.
+    pub servo_demand_penalty_m_s: f64,
+    /// Servo demand allowed without penalty (peak commanded joint speed over no-load speed).
+    pub servo_demand_allowance: f64,
+    /// Length of the search's episodes, s; unset: `env.episode_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search_episode_s: Option<f32>,
 }
 
 impl Default for GaitObjectiveSection {
@@ -57,6 +79,11 @@ impl Default for GaitObjectiveSection {
             fall_penalty_m_s: 0.5,
             saturation_penalty_m_s: 0.0,
             saturation_allowance: 0.1,
+            slip_penalty: 0.0,
+            slip_allowance_m_s: 0.03,
+            servo_demand_penalty_m_s: 0.0,
+            servo_demand_allowance: 0.7,
+            search_episode_s: None,
         }
     }
 }
@@ -66,7 +93,15 @@ impl GaitObjectiveSection {
     pub fn validate(&self) -> Result<(), KeyError> {
         non_negative("fall_penalty_m_s", self.fall_penalty_m_s)?;
         non_negative("saturation_penalty_m_s", self.saturation_penalty_m_s)?;
-        within("saturation_allowance", self.saturation_allowance, 0.0, 1.0)
+        within("saturation_allowance", self.saturation_allowance, 0.0, 1.0)?;
+        non_negative("slip_penalty", self.slip_penalty)?;
+        non_negative("slip_allowance_m_s", self.slip_allowance_m_s)?;
+        non_negative("servo_demand_penalty_m_s", self.servo_demand_penalty_m_s)?;
+        non_negative("servo_demand_allowance", self.servo_demand_allowance)?;
+        if let Some(s) = self.search_episode_s {
+            positive("search_episode_s", s)?;
+        }
+        Ok(())
     }
 }
 

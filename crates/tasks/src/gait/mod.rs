@@ -8,7 +8,7 @@ mod score;
 mod watch;
 
 pub use config::{GaitConfig, GaitEvalSection, GaitObjectiveSection, GaitRobotSection};
-pub use objective::{GaitEpisode, GaitObjective, metric};
+pub use objective::{GaitEpisode, GaitObjective, metric, servo_demand};
 pub use score::{GaitEvaluation, GaitScore, RobustnessRow, robustness_settings};
 pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_samples};
 
@@ -26,24 +26,85 @@ pub struct GaitTask {
     config: GaitConfig,
     space: ParamSpace,
     initial: Vec<f64>,
-    objective: GaitObjective,
+    /// The search's episodes (`objective.search_episode_s` long).
+    search: GaitObjective,
+    /// Held-out episodes (`env.episode_s` long): scores and the watched episode.
+    held_out: GaitObjective,
     sweep: Vec<(String, GaitObjective)>,
 }
 
 impl GaitTask {
-    /// The search objective, with its episodes.
+    /// The task for `config` walking `robot` (loaded already, e.g. the bundled Aibo);
+    /// `config.robot.urdf` is not read.
+    pub fn with_robot(config: GaitConfig, robot: QuadrupedRobot) -> Result<Self, TaskError> {
+        config.validate()?;
+        let space = space_for(&robot)?;
+        // The default gait, overridden by `[initial]`, clamped into the search bounds.
+        let initial = with_initial(&GAIT_PARAM_NAMES, &default_gait(&robot), &config.initial)
+            .iter()
+            .enumerate()
+            .map(|(j, v)| space.clamp_coord(j, *v))
+            .collect();
+        let sweep = robustness_settings(&config.env)
+            .into_iter()
+            .map(|(setting, env)| {
+                let objective = GaitObjective::new(robot.clone(), env, config.objective.clone());
+                (setting, objective)
+            })
+            .collect();
+        let mut search_env = config.env.clone();
+        search_env.episode_s = config
+            .objective
+            .search_episode_s
+            .unwrap_or(search_env.episode_s);
+        let search = GaitObjective::new(robot.clone(), search_env, config.objective.clone());
+        let held_out = GaitObjective::new(robot, config.env.clone(), config.objective.clone());
+        Ok(Self {
+            config,
+            space,
+            initial,
+            search,
+            held_out,
+            sweep,
+        })
+    }
+
+    /// The held-out objective (`env.episode_s` episodes), with its episodes.
     pub fn gait(&self) -> &GaitObjective {
-        &self.objective
+        &self.held_out
+    }
+
+    /// The search's objective (`objective.search_episode_s` episodes).
+    pub fn search_gait(&self) -> &GaitObjective {
+        &self.search
     }
 
     /// The robot.
     pub fn robot(&self) -> &QuadrupedRobot {
-        self.objective.robot()
+        self.held_out.robot()
     }
 
     /// The robot's default initial gait (a deliberately slow trot scaled to its legs).
     pub fn default_params(&self) -> Vec<f64> {
         default_gait(self.robot())
+    }
+
+    /// `params`' score on `objective`'s episodes from `seeds`.
+    fn score_on(
+        &self,
+        objective: &GaitObjective,
+        evaluator: &dyn Evaluator,
+        params: &[f64],
+        seeds: &[u64],
+    ) -> GaitScore {
+        // The hip height the gait asks for: the mean of its front and rear body heights.
+        let hip_height = 0.5 * (params[8] + params[9]);
+        let leg_length = f64::from(self.robot().legs.leg_length());
+        GaitScore::of(
+            &evaluator.evaluate(objective, params, seeds),
+            leg_length,
+            hip_height,
+        )
     }
 
     /// The final gait's speed and falls in each setting of the robustness sweep.
@@ -56,7 +117,7 @@ impl GaitTask {
         self.sweep
             .iter()
             .map(|(setting, objective)| {
-                let s = GaitScore::of(&evaluator.evaluate(objective, params, seeds));
+                let s = self.score_on(objective, evaluator, params, seeds);
                 RobustnessRow {
                     setting: setting.clone(),
                     speed_m_s: s.speed_m_s,
@@ -79,7 +140,7 @@ pub fn default_gait(robot: &QuadrupedRobot) -> Vec<f64> {
 /// The search space for `robot`'s legs: scales and bounds in proportion to their length.
 fn space_for(robot: &QuadrupedRobot) -> Result<ParamSpace, TaskError> {
     let leg = robot.legs.leg_length();
-    let (lo, hi) = GaitLocus::bounds(leg);
+    let (lo, hi) = GaitLocus::bounds_for(&robot.legs);
     let widen = |a: [f32; 12]| a.iter().map(|&v| f64::from(v)).collect::<Vec<_>>();
     ParamSpace::new(GaitLocus::search_scale(f64::from(leg)).to_vec())
         .and_then(|s| s.with_bounds(widen(lo), widen(hi)))
@@ -105,28 +166,7 @@ impl Task for GaitTask {
                 source: Box::new(other),
             },
         })?;
-        let space = space_for(&robot)?;
-        // The default gait, overridden by `[initial]`, clamped into the search bounds.
-        let initial = with_initial(&GAIT_PARAM_NAMES, &default_gait(&robot), &config.initial)
-            .iter()
-            .enumerate()
-            .map(|(j, v)| space.clamp_coord(j, *v))
-            .collect();
-        let sweep = robustness_settings(&config.env)
-            .into_iter()
-            .map(|(setting, env)| {
-                let objective = GaitObjective::new(robot.clone(), env, config.objective.clone());
-                (setting, objective)
-            })
-            .collect();
-        let objective = GaitObjective::new(robot, config.env.clone(), config.objective.clone());
-        Ok(Self {
-            config,
-            space,
-            initial,
-            objective,
-            sweep,
-        })
+        Self::with_robot(config, robot)
     }
 
     fn config(&self) -> &GaitConfig {
@@ -158,17 +198,17 @@ impl Task for GaitTask {
     }
 
     fn objective(&self) -> &dyn Objective {
-        &self.objective
+        &self.search
     }
 
     fn objectives(&self) -> Vec<&dyn Objective> {
-        let mut all: Vec<&dyn Objective> = vec![&self.objective];
+        let mut all: Vec<&dyn Objective> = vec![&self.search, &self.held_out];
         all.extend(self.sweep.iter().map(|(_, o)| o as &dyn Objective));
         all
     }
 
     fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> GaitScore {
-        GaitScore::of(&evaluator.evaluate(&self.objective, params, seeds))
+        self.score_on(&self.held_out, evaluator, params, seeds)
     }
 
     fn evaluate(
@@ -197,8 +237,8 @@ impl Task for GaitTask {
 
     fn watch(&self, params: &[f64], seed: u64) -> Result<GaitWatched, TaskError> {
         let mut recorder = watch::Recorder::default();
-        match self.objective.episode(params, seed, &mut recorder) {
-            GaitEpisode::Ran(metrics) => {
+        match self.held_out.episode(params, seed, &mut recorder) {
+            GaitEpisode::Ran(metrics, _) => {
                 let robot = self.robot();
                 Ok(recorder.finish(&robot.model.name, &robot.legs, metrics))
             }
@@ -322,7 +362,7 @@ mod tests {
     fn objectives_are_the_search_then_the_sweep_in_a_fixed_order() {
         let t = short_task(0.2);
         let all = t.objectives();
-        assert_eq!(all.len(), 1 + robustness_settings(&t.config().env).len());
+        assert_eq!(all.len(), 2 + robustness_settings(&t.config().env).len());
         assert!(std::ptr::addr_eq(all[0], t.objective()));
         assert_eq!(t.initial(), &t.default_params()[..]);
     }

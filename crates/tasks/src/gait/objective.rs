@@ -20,13 +20,30 @@ pub mod metric {
     pub const MAX_TILT_DEG: usize = 3;
     /// Forward distance, m.
     pub const DISTANCE_M: usize = 4;
+    /// The gait's peak commanded joint speed over the servo's no-load speed.
+    pub const SERVO_DEMAND: usize = 5;
+}
+
+/// Target samples per period for [`servo_demand`].
+const DEMAND_SAMPLES: usize = 50;
+
+/// What `controller`'s loci ask of `robot`'s servos: the largest ratio, over joints and one
+/// period, of the commanded joint speed to the servo's no-load speed. Above 1 no servo can
+/// follow; well below it the servo keeps torque in hand (the torque-speed line).
+pub fn servo_demand(controller: &GaitController, robot: &QuadrupedRobot) -> f32 {
+    controller
+        .peak_target_speeds(DEMAND_SAMPLES)
+        .iter()
+        .zip(&robot.servos)
+        .map(|(v, servo)| v / servo.velocity)
+        .fold(0.0, f32::max)
 }
 
 /// What one gait episode did, or why it could not run.
 #[derive(Clone, Debug, PartialEq)]
 pub enum GaitEpisode {
-    /// It ran.
-    Ran(EpisodeMetrics),
+    /// It ran: what the env measured, and the gait's [`servo_demand`].
+    Ran(EpisodeMetrics, f32),
     /// The parameters are not a valid gait (IK out of reach, bounds): scored as a fall.
     Invalid(GaitError),
 }
@@ -115,21 +132,31 @@ impl GaitObjective {
         };
         // Start standing in the gait's first posture, as a robot does before it sets off,
         // rather than on straight legs it would spend the first steps crouching from.
+        let demand = servo_demand(&controller, &self.robot);
         env.set_initial_joints(controller.starting_posture());
-        GaitEpisode::Ran(run_episode(env, seed, &mut controller, observer).outcome)
+        GaitEpisode::Ran(
+            run_episode(env, seed, &mut controller, observer).outcome,
+            demand,
+        )
     }
 
     /// The search's score of an episode: forward distance over the full episode time
-    /// (so a fall also loses the distance it did not walk), minus the fall penalty, minus
-    /// the saturation penalty ([`GaitObjectiveSection`]).
+    /// (so a fall also loses the distance it did not walk), minus the fall, saturation and
+    /// slip penalties ([`GaitObjectiveSection`]).
     pub fn episode_score(&self, episode: &GaitEpisode) -> f64 {
         let o = &self.objective;
         match episode {
-            GaitEpisode::Ran(m) => {
+            GaitEpisode::Ran(m, demand) => {
                 let speed = f64::from(m.distance_m) / f64::from(self.env.episode_s);
                 let fall = if m.fell { o.fall_penalty_m_s } else { 0.0 };
-                let excess = (f64::from(m.saturation) - o.saturation_allowance).max(0.0);
-                speed - fall - o.saturation_penalty_m_s * excess
+                let saturated = (f64::from(m.saturation) - o.saturation_allowance).max(0.0);
+                let slipping = (f64::from(m.foot_slip_m_s) - o.slip_allowance_m_s).max(0.0);
+                let demanding = (f64::from(*demand) - o.servo_demand_allowance).max(0.0);
+                speed
+                    - fall
+                    - o.saturation_penalty_m_s * saturated
+                    - o.slip_penalty * slipping
+                    - o.servo_demand_penalty_m_s * demanding
             }
             GaitEpisode::Invalid(_) => -o.fall_penalty_m_s,
         }
@@ -138,8 +165,8 @@ impl GaitObjective {
     /// The episode as the search sees it.
     pub fn rollout_of(&self, episode: &GaitEpisode) -> Rollout {
         let episode_return = self.episode_score(episode);
-        let m = match episode {
-            GaitEpisode::Ran(m) => m,
+        let (m, demand) = match episode {
+            GaitEpisode::Ran(m, demand) => (m, *demand),
             GaitEpisode::Invalid(_) => {
                 return Rollout::new(episode_return, RolloutStatus::Terminated, 0);
             }
@@ -157,6 +184,7 @@ impl GaitObjective {
         metrics[metric::SATURATION] = f64::from(m.saturation);
         metrics[metric::MAX_TILT_DEG] = f64::from(m.max_tilt_deg);
         metrics[metric::DISTANCE_M] = f64::from(m.distance_m);
+        metrics[metric::SERVO_DEMAND] = f64::from(demand);
         Rollout::new(episode_return, status, m.steps as u64).with_metrics(metrics)
     }
 }
@@ -182,12 +210,14 @@ mod tests {
     }
 
     fn ran(distance_m: f32, fell: bool, saturation: f32) -> GaitEpisode {
-        GaitEpisode::Ran(EpisodeMetrics {
+        let m = EpisodeMetrics {
             distance_m,
             fell,
             saturation,
+            foot_slip_m_s: 0.01,
             ..Default::default()
-        })
+        };
+        GaitEpisode::Ran(m, 0.5)
     }
 
     #[test]
@@ -198,6 +228,11 @@ mod tests {
                 fall_penalty_m_s: 0.5,
                 saturation_penalty_m_s: 1.0,
                 saturation_allowance: 0.1,
+                slip_penalty: 2.0,
+                slip_allowance_m_s: 0.03,
+                servo_demand_penalty_m_s: 1.0,
+                servo_demand_allowance: 0.7,
+                search_episode_s: None,
             },
         );
         let s = f64::from(t.env_config().episode_s);
@@ -207,6 +242,25 @@ mod tests {
         // Saturation counts only above the allowance.
         let excess = f64::from(0.3f32) - 0.1;
         assert!((t.episode_score(&ran(2.0, false, 0.3)) - (2.0 / s - excess)).abs() < 1e-9);
+        // So does slip: 0.01 m/s passes, 0.13 m/s costs 2 x 0.1.
+        let slipping = EpisodeMetrics {
+            distance_m: 2.0,
+            foot_slip_m_s: 0.13,
+            ..Default::default()
+        };
+        let slipping = GaitEpisode::Ran(slipping, 0.5);
+        let slip = 2.0 * (f64::from(0.13f32) - 0.03);
+        assert!((t.episode_score(&slipping) - (2.0 / s - slip)).abs() < 1e-9);
+        // And a demand on the servos beyond the allowance: 0.9 costs 1 x 0.2.
+        let demanding = GaitEpisode::Ran(
+            EpisodeMetrics {
+                distance_m: 2.0,
+                ..Default::default()
+            },
+            0.9,
+        );
+        let demand = f64::from(0.9f32) - 0.7;
+        assert!((t.episode_score(&demanding) - (2.0 / s - demand)).abs() < 1e-9);
         let invalid = GaitEpisode::Invalid(t.controller(&[f64::NAN; 12]).unwrap_err());
         assert_eq!(t.episode_score(&invalid), -0.5);
         assert_eq!(t.rollout_of(&invalid).status, RolloutStatus::Terminated);

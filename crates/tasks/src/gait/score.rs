@@ -24,17 +24,29 @@ pub struct GaitScore {
     pub max_tilt_deg: f64,
     /// Mean fraction of joint-substeps where the servos could not give the PD torque.
     pub saturation: f64,
+    /// The gait's peak commanded joint speed over the servos' no-load speed.
+    pub servo_demand: f64,
+    /// Forward speed in leg lengths per second: comparable across robot sizes.
+    pub speed_leg_lengths_per_s: f64,
+    /// Froude number v^2 / (g h), h the gait's hip height: equal Froude numbers are
+    /// dynamically similar gaits.
+    pub froude: f64,
 }
 
+/// Gravity, m/s^2, for the Froude number.
+const GRAVITY_M_S2: f64 = 9.81;
+
 impl GaitScore {
-    /// The score of held-out rollouts, reduced in seed order.
-    pub fn of(evaluation: &Evaluation) -> Self {
+    /// The score of held-out rollouts of a gait with hip height `hip_height_m` on legs
+    /// `leg_length_m` long, reduced in seed order.
+    pub fn of(evaluation: &Evaluation, leg_length_m: f64, hip_height_m: f64) -> Self {
         let rollouts = &evaluation.rollouts;
         let n = rollouts.len().max(1) as f64;
         let mean = |slot: usize| rollouts.iter().map(|r| r.metrics[slot]).sum::<f64>() / n;
+        let speed = mean(metric::SPEED_M_S);
         Self {
             objective: evaluation.mean_return,
-            speed_m_s: mean(metric::SPEED_M_S),
+            speed_m_s: speed,
             falls: rollouts
                 .iter()
                 .filter(|r| r.status != RolloutStatus::Completed)
@@ -45,6 +57,12 @@ impl GaitScore {
                 .map(|r| r.metrics[metric::MAX_TILT_DEG])
                 .fold(0.0, f64::max),
             saturation: mean(metric::SATURATION),
+            servo_demand: rollouts
+                .iter()
+                .map(|r| r.metrics[metric::SERVO_DEMAND])
+                .fold(0.0, f64::max),
+            speed_leg_lengths_per_s: speed / leg_length_m,
+            froude: speed * speed / (GRAVITY_M_S2 * hip_height_m),
         }
     }
 }
@@ -54,13 +72,15 @@ impl fmt::Display for GaitScore {
         write!(
             f,
             "objective {}, speed {:.4} m/s, falls {}, foot slip {:.3} m/s, max tilt {:.1} deg, \
-             saturation {:.1}%",
+             saturation {:.1}%, servo demand {:.2}, Froude {:.3}",
             self.objective,
             self.speed_m_s,
             self.falls,
             self.foot_slip_m_s,
             self.max_tilt_deg,
-            100.0 * self.saturation
+            100.0 * self.saturation,
+            self.servo_demand,
+            self.froude
         )
     }
 }
@@ -125,6 +145,14 @@ pub struct GaitEvaluation {
     pub max_tilt_deg: f64,
     /// Mean fraction of joint-substeps the final gait's servos were saturated.
     pub saturation: f64,
+    /// The final gait's peak commanded joint speed over the servos' no-load speed.
+    pub servo_demand: f64,
+    /// The final gait's speed in leg lengths per second.
+    pub speed_leg_lengths_per_s: f64,
+    /// The final gait's Froude number, v^2 / (g h), h its hip height.
+    pub froude: f64,
+    /// The initial gait's Froude number.
+    pub initial_froude: f64,
     /// Slowest mean speed of the final gait over the robustness sweep, m/s.
     pub robust_min_speed_m_s: Option<f64>,
     /// Falls of the final gait over the whole robustness sweep.
@@ -155,6 +183,10 @@ impl GaitEvaluation {
             foot_slip_m_s: last.foot_slip_m_s,
             max_tilt_deg: last.max_tilt_deg,
             saturation: last.saturation,
+            servo_demand: last.servo_demand,
+            speed_leg_lengths_per_s: last.speed_leg_lengths_per_s,
+            froude: last.froude,
+            initial_froude: initial.froude,
             robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
             robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
             robustness: sweep,
@@ -172,17 +204,22 @@ impl fmt::Display for GaitEvaluation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "held-out ({} episodes of {} s): speed {:.3} m/s (initial {:.3}), falls {} \
-             (initial {}), foot slip {:.3} m/s, max tilt {:.1} deg, saturation {:.1}%",
+            "held-out ({} episodes of {} s): speed {:.3} m/s (initial {:.3}; Froude {:.3}, \
+             initial {:.3}), falls {} \
+             (initial {}), foot slip {:.3} m/s, max tilt {:.1} deg, saturation {:.1}%, servo \
+             demand {:.2}",
             self.episodes,
             self.episode_s,
             self.speed_m_s,
             self.initial_speed_m_s,
+            self.froude,
+            self.initial_froude,
             self.falls,
             self.initial_falls,
             self.foot_slip_m_s,
             self.max_tilt_deg,
-            100.0 * self.saturation
+            100.0 * self.saturation,
+            self.servo_demand
         )?;
         for r in &self.robustness {
             write!(
