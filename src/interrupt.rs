@@ -6,7 +6,9 @@
 //! iteration is already on disk, so only the iteration in flight is lost.
 //!
 //! The handlers stay installed for the rest of the process: signal-hook cannot restore the
-//! default action, and removing them would leave the signals ignored.
+//! default action, and removing them would leave the signals ignored. Each run watches
+//! afresh: a process that runs several searches (the Python package's `search()`) starts
+//! each one unsignalled.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -19,15 +21,20 @@ use crate::error::Signal;
 #[derive(Clone, Debug)]
 pub struct Interrupt {
     received: Arc<AtomicUsize>,
+    /// Set by the first signal: the second one then exits the process.
+    armed: Arc<AtomicBool>,
 }
 
 static INSTALLED: Mutex<Option<Interrupt>> = Mutex::new(None);
 
 impl Interrupt {
-    /// Installs the handlers (once per process; later calls return the same watcher).
+    /// Installs the handlers (once per process; later calls return the same watcher, with
+    /// any signal an earlier run received forgotten).
     pub fn install() -> std::io::Result<Self> {
         let mut installed = INSTALLED.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(existing) = &*installed {
+            existing.received.store(0, Ordering::SeqCst);
+            existing.armed.store(false, Ordering::SeqCst);
             return Ok(existing.clone());
         }
         let received = Arc::new(AtomicUsize::new(0));
@@ -43,7 +50,7 @@ impl Interrupt {
             signal_hook::flag::register_usize(signal, Arc::clone(&received), signal as usize)?;
             signal_hook::flag::register(signal, Arc::clone(&armed))?;
         }
-        let watcher = Self { received };
+        let watcher = Self { received, armed };
         *installed = Some(watcher.clone());
         Ok(watcher)
     }
@@ -71,6 +78,14 @@ impl Interrupt {
         if quiet {
             return work();
         }
+        /// Tells the watching thread to stop when dropped: also when `work` unwinds, which
+        /// would otherwise leave the scope waiting for that thread forever.
+        struct Done<'a>(&'a AtomicBool);
+        impl Drop for Done<'_> {
+            fn drop(&mut self) {
+                self.0.store(true, Ordering::SeqCst);
+            }
+        }
         let done = AtomicBool::new(false);
         std::thread::scope(|scope| {
             scope.spawn(|| {
@@ -82,9 +97,8 @@ impl Interrupt {
                     std::thread::sleep(std::time::Duration::from_millis(50));
                 }
             });
-            let result = work();
-            done.store(true, Ordering::SeqCst);
-            result
+            let _done = Done(&done);
+            work()
         })
     }
 }
