@@ -1,0 +1,290 @@
+"""Gymnasium environments over kestrel's rapier simulators.
+
+- :class:`HelicopterHoverEnv` (``kestrel/HelicopterHover-v0``): the published XCell hover
+  model flown as one rapier rigid body. Observation: the 12 hover state errors (body
+  velocity, body-frame position error, body rate, attitude quaternion x, y, z), float64,
+  clipped as published. Action: aileron, elevator, rudder, collective in [-1, 1]. Reward: the
+  published per-step reward (minus the squared errors). Terminated on a crash (its step
+  scored with the crash penalty for every step left), truncated at the episode length.
+- :class:`QuadrupedWalkEnv` (``kestrel/QuadrupedWalk-v0``): a URDF quadruped (the bundled
+  Aibo by default) as a rapier multibody with PD servos. Observation: 12 joint angles, 12
+  joint speeds, torso orientation quaternion (x, y, z, w), torso angular and linear
+  velocity, float32. Action: 12 joint position targets within the joint limits (leg-major,
+  front-left, front-right, hind-left, hind-right; body outwards), driven through the servo
+  model. Reward: forward progress (m) per control step. Terminated on a fall, truncated at
+  the episode length.
+
+Both step in Rust with the GIL released. ``reset(seed=s)`` runs scenario ``s`` of the Rust
+environment (its gusts and wind, or terrain and friction), so a seeded episode is the Rust
+episode step for step; ``reset()`` without a seed draws the scenario seed from the
+environment's ``np_random``. The vector classes step all their environments in Rust on a
+rayon pool (``gymnasium.make_vec``'s default for these ids).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from os import PathLike
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from . import _native
+
+__all__ = [
+    "HelicopterHoverEnv",
+    "HelicopterHoverVecEnv",
+    "QuadrupedWalkEnv",
+    "QuadrupedWalkVecEnv",
+]
+
+Path = str | PathLike[str]
+SEED_BOUND = 2**63  # scenario seeds drawn from np_random lie in [0, 2**63)
+
+
+def _section(value: Any, scalar_key: str) -> dict[str, Any]:
+    """A settings table from a keyword: a dict as it is, a scalar as ``{scalar_key: value}``."""
+    if isinstance(value, Mapping):
+        return dict(value)
+    return {scalar_key: value}
+
+
+def hover_settings(
+    env: Mapping[str, Any] | None,
+    wind: str | Mapping[str, Any] | None,
+    gusts: float | Mapping[str, Any] | None,
+    episode_steps: int | None,
+) -> dict[str, Any]:
+    """The ``[env]`` keys the hover keywords stand for, over ``env``."""
+    settings = dict(env or {})
+    if wind is not None:
+        settings["wind"] = _section(wind, "kind")
+    if gusts is not None:
+        settings["gusts"] = _section(gusts, "scale")
+    if episode_steps is not None:
+        settings["episode_steps"] = episode_steps
+    return settings
+
+
+def quadruped_settings(
+    env: Mapping[str, Any] | None,
+    terrain: str | Mapping[str, Any] | None,
+    friction: float | Sequence[float] | None,
+    episode_s: float | None,
+) -> dict[str, Any]:
+    """The ``[env]`` keys the quadruped keywords stand for, over ``env``."""
+    settings = dict(env or {})
+    if terrain is not None:
+        settings["terrain"] = _section(terrain, "kind")
+    if friction is not None:
+        pair = [friction, friction] if np.isscalar(friction) else list(friction)  # type: ignore[arg-type]
+        settings["friction"] = [float(f) for f in pair]
+    if episode_s is not None:
+        settings["episode_s"] = episode_s
+    return settings
+
+
+def _spaces(described: dict[str, Any], dtype: type) -> tuple[spaces.Box, spaces.Box]:
+    observation = spaces.Box(
+        described["observation_low"], described["observation_high"], dtype=dtype
+    )
+    action = spaces.Box(described["action_low"], described["action_high"], dtype=dtype)
+    return observation, action
+
+
+class _KestrelEnv(gym.Env):
+    """What both single environments share: a native environment, seeded resets."""
+
+    metadata: dict[str, Any] = {"render_modes": []}
+    _dtype: type = np.float64
+
+    def __init__(self, native: Any, render_mode: str | None) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode={render_mode!r}: kestrel's environments do not render")
+        self.render_mode = render_mode
+        self._sim = native
+        described = native.describe()
+        self.observation_space, self.action_space = _spaces(described, self._dtype)
+        #: Control steps in one episode (it is truncated after the last).
+        self.episode_steps: int = described["episode_steps"]
+        #: The observation's entries by name.
+        self.observation_names: list[str] = described["observation_names"]
+        #: The action's entries by name.
+        self.action_names: list[str] = described["action_names"]
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode on scenario ``seed`` (drawn from ``np_random`` if ``None``).
+
+        ``info["seed"]`` is the scenario seed the episode runs.
+        """
+        super().reset(seed=seed)
+        scenario = int(self.np_random.integers(SEED_BOUND)) if seed is None else seed
+        return self._sim.reset(scenario), {"seed": scenario}
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One control step; ``info`` holds the episode's outcome when it ends."""
+        return self._sim.step(action)
+
+
+class HelicopterHoverEnv(_KestrelEnv):
+    """The hover task's environment (``kestrel/HelicopterHover-v0``).
+
+    Args:
+        config: a hover config (``configs/hover.toml``) whose ``[env]`` and ``[robot]`` to
+            start from; default: the published defaults and the bundled helicopter.
+        wind: ``"none"``, ``"constant"``, ``"sinusoidal"``, or a dict of ``[env.wind]`` keys.
+        gusts: the gust scale (1: the published gusts, 0: calm), or a dict of
+            ``[env.gusts]`` keys.
+        episode_steps: control steps per episode (10 per second).
+        urdf: the helicopter's URDF.
+        env: any other ``[env]`` keys (``{"crash": {"max_tilt_deg": 45}}``).
+    """
+
+    _dtype = np.float64
+
+    def __init__(
+        self,
+        config: Path | None = None,
+        *,
+        wind: str | Mapping[str, Any] | None = None,
+        gusts: float | Mapping[str, Any] | None = None,
+        episode_steps: int | None = None,
+        urdf: Path | None = None,
+        env: Mapping[str, Any] | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        settings = hover_settings(env, wind, gusts, episode_steps)
+        super().__init__(_native.HoverEnv(config, settings, urdf), render_mode)
+
+
+class QuadrupedWalkEnv(_KestrelEnv):
+    """The gait task's environment (``kestrel/QuadrupedWalk-v0``).
+
+    Args:
+        config: a gait config (``configs/gait.toml``) whose ``[env]`` and ``[robot]`` to
+            start from; default: the defaults and the bundled Aibo.
+        urdf: the quadruped's URDF (four legs of three joints).
+        terrain: ``"flat"``, ``"rough"``, or a dict of ``[env.terrain]`` keys
+            (``{"kind": "rough", "amplitude_m": 0.02}``).
+        friction: the ground's friction, or a ``(low, high)`` range drawn per scenario.
+        episode_s: seconds per episode (100 control steps per second by default).
+        env: any other ``[env]`` keys (``{"kp": 10.0, "fall": {"max_tilt_deg": 45}}``).
+    """
+
+    _dtype = np.float32
+
+    def __init__(
+        self,
+        config: Path | None = None,
+        *,
+        urdf: Path | None = None,
+        terrain: str | Mapping[str, Any] | None = None,
+        friction: float | Sequence[float] | None = None,
+        episode_s: float | None = None,
+        env: Mapping[str, Any] | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        settings = quadruped_settings(env, terrain, friction, episode_s)
+        super().__init__(_native.QuadrupedEnv(config, settings, urdf), render_mode)
+
+
+class _KestrelVecEnv(VectorEnv):
+    """What both vector environments share: a native vector, next-step autoreset.
+
+    Environment ``i`` of ``reset(seed=s)`` runs scenario ``s + i``; when an episode ends, the
+    next step resets that environment (ignoring its action, reward 0) on the scenario that
+    follows its last one (``splitmix64`` of it).
+    """
+
+    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    _dtype: type = np.float64
+
+    def __init__(self, native: Any, num_envs: int, max_episode_steps: int | None) -> None:
+        if max_episode_steps is not None:
+            raise ValueError(
+                "max_episode_steps: set the episode length with episode_steps= (hover) or "
+                "episode_s= (quadruped)"
+            )
+        self._sim = native
+        self.num_envs = num_envs
+        described = native.describe()
+        self.single_observation_space, self.single_action_space = _spaces(described, self._dtype)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.episode_steps: int = described["episode_steps"]
+        self.render_mode = None
+
+    def reset(
+        self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset every environment: ``seed`` an int (environment i gets ``seed + i``), one
+        seed per environment, or ``None`` (drawn from ``np_random``)."""
+        if seed is None or isinstance(seed, int):
+            super().reset(seed=seed)
+        if seed is None:
+            seeds = self.np_random.integers(SEED_BOUND, size=self.num_envs).astype(np.uint64)
+        elif isinstance(seed, int):
+            seeds = np.arange(self.num_envs, dtype=np.uint64) + np.uint64(seed)
+        else:
+            seeds = np.asarray(seed, dtype=np.uint64)
+        return self._sim.reset(seeds), {}
+
+    def step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        observations, rewards, terminated, truncated = self._sim.step(actions)
+        return observations, rewards, terminated, truncated, {}
+
+
+class HelicopterHoverVecEnv(_KestrelVecEnv):
+    """``num_envs`` hover environments stepped together in Rust on ``threads`` workers
+    (default: one per core); the other arguments as :class:`HelicopterHoverEnv`'s."""
+
+    _dtype = np.float64
+
+    def __init__(
+        self,
+        num_envs: int,
+        config: Path | None = None,
+        *,
+        wind: str | Mapping[str, Any] | None = None,
+        gusts: float | Mapping[str, Any] | None = None,
+        episode_steps: int | None = None,
+        urdf: Path | None = None,
+        env: Mapping[str, Any] | None = None,
+        threads: int | None = None,
+        max_episode_steps: int | None = None,
+    ) -> None:
+        settings = hover_settings(env, wind, gusts, episode_steps)
+        native = _native.HoverVecEnv(num_envs, config, settings, urdf, threads)
+        super().__init__(native, num_envs, max_episode_steps)
+
+
+class QuadrupedWalkVecEnv(_KestrelVecEnv):
+    """``num_envs`` quadruped environments stepped together in Rust on ``threads`` workers
+    (default: one per core); the other arguments as :class:`QuadrupedWalkEnv`'s."""
+
+    _dtype = np.float32
+
+    def __init__(
+        self,
+        num_envs: int,
+        config: Path | None = None,
+        *,
+        urdf: Path | None = None,
+        terrain: str | Mapping[str, Any] | None = None,
+        friction: float | Sequence[float] | None = None,
+        episode_s: float | None = None,
+        env: Mapping[str, Any] | None = None,
+        threads: int | None = None,
+        max_episode_steps: int | None = None,
+    ) -> None:
+        settings = quadruped_settings(env, terrain, friction, episode_s)
+        native = _native.QuadrupedVecEnv(num_envs, config, settings, urdf, threads)
+        super().__init__(native, num_envs, max_episode_steps)

@@ -1,0 +1,239 @@
+//! The Python classes: `HoverEnv` and `QuadrupedEnv` (one environment, what the Gymnasium
+//! classes wrap) and `HoverVecEnv` and `QuadrupedVecEnv` (many, stepped together).
+//!
+//! Each holds its environments behind a mutex that is never held by a thread waiting for
+//! the GIL: a step takes it with the GIL released and drops it before taking the GIL back,
+//! so a thread holding the GIL and waiting for the mutex only waits for the step.
+
+use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard};
+
+use numpy::{
+    AllowTypeChange, PyArray1, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyReadonlyArray1,
+};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use kestrel_sim::helicopter::HoverEnv;
+use kestrel_sim::quadruped::QuadrupedEnv;
+
+use super::stepper::Stepper;
+use super::vector::VecStepper;
+use super::{Sim, reference};
+use crate::{arrays, pools};
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // A panic cannot leave an environment half-stepped here: steps do not panic.
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A flat row-major buffer as a numpy `[rows, cols]` array.
+fn matrix<'py, T: numpy::Element>(
+    py: Python<'py>,
+    values: Vec<T>,
+    cols: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let rows = values.len() / cols;
+    Ok(PyArray1::from_vec(py, values)
+        .reshape([rows, cols])?
+        .into_any())
+}
+
+/// The bounds and names both classes of a simulator report.
+fn describe<'py, E: Sim>(
+    py: Python<'py>,
+    env: &E,
+    settings: &E::Settings,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let [low, high] = E::observation_bounds(settings);
+    d.set_item("observation_low", PyArray1::from_vec(py, low))?;
+    d.set_item("observation_high", PyArray1::from_vec(py, high))?;
+    let [low, high] = env.action_bounds();
+    d.set_item("action_low", PyArray1::from_vec(py, low))?;
+    d.set_item("action_high", PyArray1::from_vec(py, high))?;
+    d.set_item("observation_names", env.observation_names())?;
+    d.set_item("action_names", env.action_names())?;
+    d.set_item("episode_steps", env.episode_steps())?;
+    Ok(d)
+}
+
+macro_rules! env_classes {
+    ($single:ident, $vector:ident, $sim:ty, $name:literal, $vec_name:literal) => {
+        #[doc = concat!("One kestrel ", $name, ": reset with a scenario seed, stepped with flat actions.")]
+        #[pyclass(frozen, module = "kestrel_rl._native", name = $name)]
+        pub struct $single {
+            settings: <$sim as Sim>::Settings,
+            stepper: Mutex<Stepper<$sim>>,
+        }
+
+        #[pymethods]
+        impl $single {
+            /// `config`: a task config whose `[env]` (and `[robot]`) to start from; `env`: a
+            /// dict of `[env]` keys written over it; `urdf`: the robot's URDF.
+            #[new]
+            #[pyo3(signature = (config=None, env=None, urdf=None))]
+            fn new(
+                config: Option<PathBuf>,
+                env: Option<&Bound<'_, PyDict>>,
+                urdf: Option<PathBuf>,
+            ) -> PyResult<Self> {
+                let settings = <$sim>::settings(config, env, urdf)?;
+                let stepper = Mutex::new(Stepper::new(<$sim>::build(&settings)?));
+                Ok(Self { settings, stepper })
+            }
+
+            /// Observation and action bounds, names and the episode length.
+            fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                let stepper = lock(&self.stepper);
+                describe::<$sim>(py, &stepper.env, &self.settings)
+            }
+
+            /// Starts an episode from scenario `seed`; returns the first observation.
+            fn reset<'py>(&self, py: Python<'py>, seed: u64) -> Bound<'py, PyArray1<<$sim as Sim>::Obs>> {
+                let observation = py.detach(|| lock(&self.stepper).reset(seed));
+                PyArray1::from_vec(py, observation)
+            }
+
+            /// One control step: `(observation, reward, terminated, truncated, info)`.
+            fn step<'py>(
+                &self,
+                py: Python<'py>,
+                action: PyArrayLike1<'py, <$sim as Sim>::Act, AllowTypeChange>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let action = arrays::vector("action", &action, Some(<$sim as Sim>::ACT_LEN))?;
+                let stepped = py.detach(|| lock(&self.stepper).step(&action))?;
+                stepped.to_python(py)
+            }
+
+            /// A whole episode from `seed` on a fresh environment through kestrel's own
+            /// episode loop, playing the rows of `actions` in turn: `(observations [T+1, n],
+            /// rewards [T], terminated [T], truncated [T])`. What the tests compare with.
+            fn _reference_episode<'py>(
+                &self,
+                py: Python<'py>,
+                seed: u64,
+                actions: PyArrayLike2<'py, <$sim as Sim>::Act, AllowTypeChange>,
+            ) -> PyResult<Bound<'py, PyTuple>> {
+                let (actions, rows) = arrays::matrix("actions", &actions, <$sim as Sim>::ACT_LEN)?;
+                if rows == 0 {
+                    return Err(crate::errors::value_error("actions must have at least one row"));
+                }
+                let mut env = <$sim>::build(&self.settings)?;
+                let r = py.detach(|| reference::episode(&mut env, seed, &actions));
+                PyTuple::new(
+                    py,
+                    [
+                        matrix(py, r.observations, <$sim as Sim>::OBS_LEN)?,
+                        PyArray1::from_vec(py, r.rewards).into_any(),
+                        PyArray1::from_vec(py, r.terminated).into_any(),
+                        PyArray1::from_vec(py, r.truncated).into_any(),
+                    ],
+                )
+            }
+
+            /// Seconds a fresh environment takes in Rust for `steps` steps of `action`,
+            /// reset with seeds 0, 1, 2, ... as episodes end (the benchmark's Rust side).
+            fn _rust_seconds(
+                &self,
+                py: Python<'_>,
+                steps: usize,
+                action: PyArrayLike1<'_, <$sim as Sim>::Act, AllowTypeChange>,
+            ) -> PyResult<f64> {
+                let action = arrays::vector("action", &action, Some(<$sim as Sim>::ACT_LEN))?;
+                let mut env = <$sim>::build(&self.settings)?;
+                Ok(py.detach(|| reference::seconds_for(&mut env, steps, &action)))
+            }
+        }
+
+        #[doc = concat!("Many kestrel ", $name, "s stepped together in Rust, with next-step autoreset.")]
+        #[pyclass(frozen, module = "kestrel_rl._native", name = $vec_name)]
+        pub struct $vector {
+            settings: <$sim as Sim>::Settings,
+            threads: Option<usize>,
+            envs: Mutex<VecStepper<$sim>>,
+        }
+
+        #[pymethods]
+        impl $vector {
+            /// `num_envs` environments of the same settings as the single class; steps run
+            /// on `threads` workers (default: one per core).
+            #[new]
+            #[pyo3(signature = (num_envs, config=None, env=None, urdf=None, threads=None))]
+            fn new(
+                num_envs: usize,
+                config: Option<PathBuf>,
+                env: Option<&Bound<'_, PyDict>>,
+                urdf: Option<PathBuf>,
+                threads: Option<usize>,
+            ) -> PyResult<Self> {
+                if num_envs == 0 {
+                    return Err(crate::errors::value_error("num_envs must be at least 1"));
+                }
+                pools::pool(threads)?; // a bad thread count fails here, not at the first step
+                let settings = <$sim>::settings(config, env, urdf)?;
+                let envs: PyResult<Vec<_>> =
+                    (0..num_envs).map(|_| <$sim>::build(&settings)).collect();
+                Ok(Self { settings, threads, envs: Mutex::new(VecStepper::new(envs?)) })
+            }
+
+            /// Observation and action bounds of one environment, names and episode length.
+            fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                let envs = lock(&self.envs);
+                describe::<$sim>(py, envs.first(), &self.settings)
+            }
+
+            /// Resets environment i from `seeds[i]`: observations `[N, n]`.
+            fn reset<'py>(
+                &self,
+                py: Python<'py>,
+                seeds: PyReadonlyArray1<'py, u64>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let n = lock(&self.envs).len();
+                let seeds = arrays::vector("seeds", &seeds, Some(n))?;
+                let pool = pools::pool(self.threads)?;
+                let observations = py.detach(|| pool.install(|| lock(&self.envs).reset(&seeds)));
+                matrix(py, observations, <$sim as Sim>::OBS_LEN)
+            }
+
+            /// Steps every environment with its row of `actions` (`[N, m]`), or resets it if
+            /// its last step ended its episode: `(observations, rewards, terminated,
+            /// truncated)`.
+            fn step<'py>(
+                &self,
+                py: Python<'py>,
+                actions: PyArrayLike2<'py, <$sim as Sim>::Act, AllowTypeChange>,
+            ) -> PyResult<Bound<'py, PyTuple>> {
+                let n = lock(&self.envs).len();
+                let (actions, rows) = arrays::matrix("actions", &actions, <$sim as Sim>::ACT_LEN)?;
+                arrays::same_length("actions", rows, "the vector env", n)?;
+                let pool = pools::pool(self.threads)?;
+                let b = py.detach(|| pool.install(|| lock(&self.envs).step(&actions)));
+                PyTuple::new(
+                    py,
+                    [
+                        matrix(py, b.observations, <$sim as Sim>::OBS_LEN)?,
+                        PyArray1::from_vec(py, b.rewards).into_any(),
+                        PyArray1::from_vec(py, b.terminated).into_any(),
+                        PyArray1::from_vec(py, b.truncated).into_any(),
+                    ],
+                )
+            }
+        }
+    };
+}
+
+env_classes!(
+    PyHoverEnv,
+    PyHoverVecEnv,
+    HoverEnv,
+    "HoverEnv",
+    "HoverVecEnv"
+);
+env_classes!(
+    PyQuadrupedEnv,
+    PyQuadrupedVecEnv,
+    QuadrupedEnv,
+    "QuadrupedEnv",
+    "QuadrupedVecEnv"
+);

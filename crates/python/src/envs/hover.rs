@@ -1,0 +1,127 @@
+//! The hover environment for Python: the published error state in (float64), the four
+//! controls out.
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use kestrel_config::file::load;
+use kestrel_sim::helicopter::{
+    FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig, HoverOutcome,
+};
+use kestrel_tasks::HoverConfig;
+
+use super::Sim;
+use crate::convert;
+use crate::errors::value_error;
+
+/// What a hover environment is built from.
+#[derive(Clone)]
+pub struct HoverSettings {
+    pub body: HelicopterBody,
+    pub config: HoverEnvConfig,
+}
+
+/// The published observation's clip bounds, in observation order: body velocity (m/s),
+/// body-frame position error (m), body rate (rad/s), attitude quaternion x, y, z.
+const OBSERVATION_BOUNDS: [f64; 4] = [5.0, 20.0, 4.0 * PI, 1.0];
+
+impl Sim for HoverEnv {
+    type Settings = HoverSettings;
+    type Obs = f64;
+    type Act = f64;
+    const OBS_LEN: usize = 12;
+    const ACT_LEN: usize = 4;
+
+    fn settings(
+        config: Option<PathBuf>,
+        env: Option<&Bound<'_, PyDict>>,
+        urdf: Option<PathBuf>,
+    ) -> PyResult<HoverSettings> {
+        let (base, config_urdf) = match config {
+            Some(path) => {
+                let (c, _) = load::<HoverConfig>(&path, &[]).map_err(value_error)?;
+                (c.env, c.robot.urdf)
+            }
+            None => (HoverEnvConfig::default(), None),
+        };
+        let mut table = convert::table_of(&base);
+        if let Some(env) = env {
+            convert::merge(&mut table, convert::to_table(env)?);
+        }
+        let config: HoverEnvConfig = convert::section("env", table)?;
+        config
+            .validate()
+            .map_err(|e| value_error(e.within("env")))?;
+        let body = match urdf.or(config_urdf) {
+            Some(path) => HelicopterBody::from_file(&path)
+                .map_err(|e| value_error(format!("{e} (key `robot.urdf`)")))?,
+            None => HelicopterBody::bundled(),
+        };
+        Ok(HoverSettings { body, config })
+    }
+
+    fn build(settings: &HoverSettings) -> PyResult<Self> {
+        HoverEnv::new(&settings.body, settings.config.clone())
+            .map_err(|e| value_error(e.within("env")))
+    }
+
+    fn write_observation(o: &Self::Observation, out: &mut [f64]) {
+        let parts = [
+            o.body_velocity,
+            o.body_position_error,
+            o.body_rate,
+            o.quaternion_xyz,
+        ];
+        for (chunk, part) in out.chunks_exact_mut(3).zip(parts) {
+            chunk.copy_from_slice(&part);
+        }
+    }
+
+    fn action(values: &[f64]) -> [f64; 4] {
+        [values[0], values[1], values[2], values[3]]
+    }
+
+    fn observation_bounds(_: &HoverSettings) -> [Vec<f64>; 2] {
+        let high: Vec<f64> = OBSERVATION_BOUNDS.iter().flat_map(|&b| [b; 3]).collect();
+        [high.iter().map(|h| -h).collect(), high]
+    }
+
+    fn action_bounds(&self) -> [Vec<f64>; 2] {
+        // The env clips every control to [-1, 1].
+        [vec![-1.0; 4], vec![1.0; 4]]
+    }
+
+    fn episode_steps(&self) -> usize {
+        self.config().episode_steps as usize
+    }
+
+    fn observation_names(&self) -> Vec<String> {
+        [
+            "u", "v", "w", "x_err", "y_err", "z_err", "p", "q", "r", "qx", "qy", "qz",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    fn action_names(&self) -> Vec<String> {
+        ["aileron", "elevator", "rudder", "collective"]
+            .map(String::from)
+            .to_vec()
+    }
+
+    fn outcome_info<'py>(outcome: &HoverOutcome, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let status = match outcome.status {
+            FlightStatus::Flying => "flying",
+            FlightStatus::Crashed => "crashed",
+            FlightStatus::Diverged => "diverged",
+        };
+        let info = PyDict::new(py);
+        info.set_item("status", status)?;
+        info.set_item("flown_steps", outcome.flown_steps)?;
+        info.set_item("sum_squared_position_m2", outcome.sum_squared_position_m2)?;
+        Ok(info)
+    }
+}

@@ -1,0 +1,73 @@
+//! kestrel's environments from Python: one environment (what the Gymnasium classes wrap)
+//! and a vector of them stepped in Rust on the rayon pool, both with the GIL released
+//! while the physics runs.
+//!
+//! [`Sim`] is what the Python side needs of a kestrel [`Env`]: its observation and action as
+//! flat numpy vectors, the bounds of both, and how to build it from a settings dict; the
+//! classes are generated for each simulator by [`env_classes!`].
+
+mod classes;
+mod hover;
+mod quadruped;
+mod reference;
+mod stepper;
+mod vector;
+
+pub use classes::{PyHoverEnv, PyHoverVecEnv, PyQuadrupedEnv, PyQuadrupedVecEnv};
+
+use std::path::PathBuf;
+
+use numpy::Element;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use kestrel_sim::Env;
+
+/// A kestrel environment as Python sees it.
+pub trait Sim: Env<Outcome: Send> + Send + Sized + 'static {
+    /// What the environment is built from: a robot and its config section.
+    type Settings: Clone + Send + Sync;
+    /// The dtype of observations (the simulator's own precision).
+    type Obs: Element + Copy + Default + Send + Sync;
+    /// The dtype of actions.
+    type Act: Element + Copy + Send + Sync;
+    /// Observation length.
+    const OBS_LEN: usize;
+    /// Action length.
+    const ACT_LEN: usize;
+
+    /// The settings: a config file's env section and robot (`config`), with `env` (a dict
+    /// of `[env]` keys) written over it and `urdf` replacing the robot.
+    fn settings(
+        config: Option<PathBuf>,
+        env: Option<&Bound<'_, PyDict>>,
+        urdf: Option<PathBuf>,
+    ) -> PyResult<Self::Settings>;
+
+    /// A fresh environment.
+    fn build(settings: &Self::Settings) -> PyResult<Self>;
+
+    /// The observation as a flat vector.
+    fn write_observation(observation: &Self::Observation, out: &mut [Self::Obs]);
+
+    /// The action from a flat vector.
+    fn action(values: &[Self::Act]) -> Self::Action;
+
+    /// Lower and upper bounds of every observation entry.
+    fn observation_bounds(settings: &Self::Settings) -> [Vec<Self::Obs>; 2];
+
+    /// Lower and upper bounds of every action entry.
+    fn action_bounds(&self) -> [Vec<Self::Act>; 2];
+
+    /// Control steps of a whole episode.
+    fn episode_steps(&self) -> usize;
+
+    /// The names of the observation's entries.
+    fn observation_names(&self) -> Vec<String>;
+
+    /// The names of the action's entries.
+    fn action_names(&self) -> Vec<String>;
+
+    /// What a finished episode measured (Gymnasium's final `info`).
+    fn outcome_info<'py>(outcome: &Self::Outcome, py: Python<'py>) -> PyResult<Bound<'py, PyDict>>;
+}

@@ -1,0 +1,109 @@
+//! A vector of environments stepped together in Rust, on this process's rayon pool, with
+//! Gymnasium's next-step autoreset: the step after an episode ends resets that environment
+//! (its action ignored) and reports the first observation with reward 0.
+
+use rayon::prelude::*;
+
+use super::Sim;
+use super::stepper::{flat, stepped};
+
+/// One environment of the vector and where its episodes stand.
+struct Slot<E: Sim> {
+    env: E,
+    /// The scenario seed of the current episode.
+    seed: u64,
+    /// The last step ended the episode: the next step resets.
+    ended: bool,
+}
+
+/// The seed of the episode after one on `seed`: splitmix64, so that every environment's
+/// sequence of episodes follows from its first seed alone.
+pub fn next_seed(seed: u64) -> u64 {
+    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A whole batch's step: observations `[N, OBS_LEN]` row-major, rewards and flags `[N]`.
+pub struct Batch<E: Sim> {
+    pub observations: Vec<E::Obs>,
+    pub rewards: Vec<f64>,
+    pub terminated: Vec<bool>,
+    pub truncated: Vec<bool>,
+}
+
+/// The environments of a vector env.
+pub struct VecStepper<E: Sim> {
+    slots: Vec<Slot<E>>,
+}
+
+impl<E: Sim> VecStepper<E> {
+    pub fn new(envs: Vec<E>) -> Self {
+        let slots = envs
+            .into_iter()
+            .map(|env| Slot {
+                env,
+                seed: 0,
+                ended: false,
+            })
+            .collect();
+        Self { slots }
+    }
+
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    pub fn first(&self) -> &E {
+        &self.slots[0].env
+    }
+
+    /// Resets environment i with `seeds[i]`; observations `[N, OBS_LEN]`.
+    pub fn reset(&mut self, seeds: &[u64]) -> Vec<E::Obs> {
+        let rows: Vec<Vec<E::Obs>> = self
+            .slots
+            .par_iter_mut()
+            .zip(seeds)
+            .map(|(slot, &seed)| {
+                slot.seed = seed;
+                slot.ended = false;
+                flat::<E>(&slot.env.reset(seed))
+            })
+            .collect();
+        rows.concat()
+    }
+
+    /// Steps environment i with row i of `actions` (`[N, ACT_LEN]` row-major), or resets it
+    /// if its last step ended its episode.
+    pub fn step(&mut self, actions: &[E::Act]) -> Batch<E> {
+        let rows: Vec<_> = self
+            .slots
+            .par_iter_mut()
+            .zip(actions.par_chunks(E::ACT_LEN))
+            .map(|(slot, action)| {
+                if slot.ended {
+                    slot.seed = next_seed(slot.seed);
+                    slot.ended = false;
+                    return (flat::<E>(&slot.env.reset(slot.seed)), 0.0, false, false);
+                }
+                let s = stepped::<E>(&slot.env.step(&E::action(action)));
+                slot.ended = s.terminated || s.truncated;
+                (s.observation, s.reward, s.terminated, s.truncated)
+            })
+            .collect();
+        let mut batch = Batch {
+            observations: Vec::with_capacity(rows.len() * E::OBS_LEN),
+            rewards: Vec::with_capacity(rows.len()),
+            terminated: Vec::with_capacity(rows.len()),
+            truncated: Vec::with_capacity(rows.len()),
+        };
+        for (observation, reward, terminated, truncated) in rows {
+            batch.observations.extend(observation);
+            batch.rewards.push(reward);
+            batch.terminated.push(terminated);
+            batch.truncated.push(truncated);
+        }
+        batch
+    }
+}
