@@ -1,0 +1,35 @@
+"""The examples run (briefly)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def run(script: str, *args: str) -> str:
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_cma_tunes_the_hover_controller():
+    pytest.importorskip("cma")
+    out = run("cma_hover.py", "--generations", "3", "--episodes", "2", "--popsize", "6")
+    assert "held-out objective: weak baseline -100.22" in out
+
+
+def test_the_benchmark_reports_both_rates_and_their_ratio():
+    report = json.loads(run("bench_quadruped.py", "--steps", "100", "--rounds", "1"))
+    assert report["rust_steps_per_s"] > 0 and report["python_steps_per_s"] > 0
+    assert 0 < report["ratio"] < 2
