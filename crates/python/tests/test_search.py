@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
+import threading
+import time
 
 import kestrel_rl
 import pytest
@@ -108,3 +112,20 @@ def test_an_evaluator_that_fails_stops_the_search_with_its_exception_and_a_resum
     assert (out / "checkpoint.toml").is_file() and not (out / "summary.json").exists()
     resumed = kestrel_rl.search(None, resume=out)
     assert resumed["final"]["params"] == local_summary["final"]["params"]
+
+
+def test_ctrl_c_stops_the_search_resumably_and_python_gets_the_signal_back(hover_toml, tmp_path):
+    out = tmp_path / "run"
+    short = {"env.episode_steps": 50}
+    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt, match="--resume"):
+        kestrel_rl.search(hover_toml, out=out, overrides={**short, "search.iterations": 10**6})
+    assert (out / "checkpoint.toml").is_file() and not (out / "summary.json").exists()
+    # Python's own handler is back, and kestrel's "a second Ctrl-C exits" is not armed.
+    for _ in range(2):
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)
+    # A later search in the same process is not stopped by those signals.
+    summary = kestrel_rl.search(hover_toml, overrides={**short, "search.iterations": 2})
+    assert summary["iterations"] == 2
