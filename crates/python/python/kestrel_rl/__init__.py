@@ -12,6 +12,7 @@
 Bad arguments raise ``ValueError`` (a wrong dtype: ``TypeError``) with kestrel's message.
 """
 
+from . import envs
 from ._native import (
     WEAK_BASELINE,
     GaitTask,
@@ -25,6 +26,7 @@ from ._search import search
 
 __all__ = [
     "WEAK_BASELINE",
+    "envs",
     "GaitTask",
     "HoverController",
     "HoverTask",
