@@ -164,6 +164,8 @@ pub(crate) fn servos(
     config: &QuadrupedConfig,
     warnings: &mut Vec<String>,
 ) -> Result<[Servo; 12], UrdfError> {
+    let stand_in = StandIn::for_robot(model, legs);
+    let inertias = leg_inertias(model, legs, config.armature);
     let mut out = [Servo {
         effort: 0.0,
         velocity: 0.0,
@@ -172,67 +174,12 @@ pub(crate) fn servos(
         kp: 0.0,
         kd: 0.0,
     }; 12];
-    let inertias = leg_inertias(model, legs, config.armature);
-    let mass = model.mass();
-    let leg_len = legs.leg_length();
-    let effort_ref = 1.2 * (mass * leg_len) / (1.51 * 0.1301);
-    let velocity_ref = 6.0 * (0.1301 / leg_len.max(0.01)).sqrt();
-    let replace = config.servo.replace_placeholders;
-    let cfg = &config.servo;
     for (l, leg) in legs.legs.iter().enumerate() {
         for k in 0..3 {
             let j = &model.joints[leg.joints[k]];
-            let el = format!("joint \"{}\" > limit", j.name);
-            let mut effort = cfg.effort_nm.unwrap_or(j.effort);
-            if cfg.effort_nm.is_none()
-                && (effort.is_nan() || effort <= 0.0 || effort > 100.0 * mass * 9.81 * leg_len)
-            {
-                if !replace {
-                    return Err(UrdfError::Unusable {
-                        file: model.source.clone(),
-                        message: format!(
-                            "{el}: effort {effort} N m is not a servo's torque limit; set servo.effort_nm or servo.replace_placeholders"
-                        ),
-                    });
-                }
-                warnings.push(format!(
-                    "{el}: effort {effort} N m looks like a placeholder; {effort_ref:.3} N m (an Aibo-class servo scaled to this robot) stands in"
-                ));
-                effort = effort_ref;
-            }
-            let mut velocity = cfg.velocity_rad_s.unwrap_or(j.velocity);
-            if cfg.velocity_rad_s.is_none() && (velocity.is_nan() || velocity < 1.0) {
-                if !replace && config.servo.enabled {
-                    return Err(UrdfError::Unusable {
-                        file: model.source.clone(),
-                        message: format!(
-                            "{el}: velocity {velocity} rad/s is too slow to walk; set servo.velocity_rad_s or servo.replace_placeholders"
-                        ),
-                    });
-                }
-                if replace {
-                    warnings.push(format!(
-                        "{el}: velocity {velocity} rad/s looks like a placeholder; {velocity_ref:.2} rad/s stands in"
-                    ));
-                    velocity = velocity_ref;
-                }
-            }
-            let mut damping = cfg.damping_nms.unwrap_or(j.damping);
-            if cfg.damping_nms.is_none() && damping * velocity > effort {
-                let stand_in = 0.1 * effort / velocity;
-                if replace {
-                    warnings.push(format!(
-                        "joint \"{}\" > dynamics: damping {damping} N m s/rad absorbs the whole torque below the speed limit; {stand_in:.4} stands in",
-                        j.name
-                    ));
-                    damping = stand_in;
-                } else {
-                    warnings.push(format!(
-                        "joint \"{}\" > dynamics: damping {damping} N m s/rad absorbs the whole torque below the speed limit; a placeholder? (servo.damping_nms overrides it)",
-                        j.name
-                    ));
-                }
-            }
+            let effort = effort_of(j, config, &stand_in, model, warnings)?;
+            let velocity = velocity_of(j, config, &stand_in, model, warnings)?;
+            let damping = damping_of(j, config, effort, velocity, warnings);
             let (kp, kd) = gains(config, effort, inertias[3 * l + k]);
             out[3 * l + k] = Servo {
                 effort,
@@ -245,6 +192,123 @@ pub(crate) fn servos(
         }
     }
     Ok(out)
+}
+
+/// The Aibo-class servo scaled to a robot: what stands in for placeholder values.
+struct StandIn {
+    effort: Real,
+    velocity: Real,
+    /// The largest plausible effort: 100 times holding the robot on one straight leg.
+    max_effort: Real,
+}
+
+impl StandIn {
+    fn for_robot(model: &RobotModel, legs: &Legs) -> Self {
+        let mass = model.mass();
+        let leg_len = legs.leg_length();
+        Self {
+            effort: 1.2 * (mass * leg_len) / (1.51 * 0.1301),
+            velocity: 6.0 * (0.1301 / leg_len.max(0.01)).sqrt(),
+            max_effort: 100.0 * mass * 9.81 * leg_len,
+        }
+    }
+}
+
+/// A leg joint's torque limit: the override, the URDF's, or the stand-in for a placeholder.
+fn effort_of(
+    j: &crate::urdf::Joint,
+    config: &QuadrupedConfig,
+    stand_in: &StandIn,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<Real, UrdfError> {
+    if let Some(v) = config.servo.effort_nm {
+        return Ok(v);
+    }
+    let effort = j.effort;
+    if !(effort.is_nan() || effort <= 0.0 || effort > stand_in.max_effort) {
+        return Ok(effort);
+    }
+    let el = format!("joint \"{}\" > limit", j.name);
+    if !config.servo.replace_placeholders {
+        return Err(UrdfError::Unusable {
+            file: model.source.clone(),
+            message: format!(
+                "{el}: effort {effort} N m is not a servo's torque limit; set servo.effort_nm or servo.replace_placeholders"
+            ),
+        });
+    }
+    warnings.push(format!(
+        "{el}: effort {effort} N m looks like a placeholder; {:.3} N m (an Aibo-class servo scaled to this robot) stands in",
+        stand_in.effort
+    ));
+    Ok(stand_in.effort)
+}
+
+/// A leg joint's no-load speed: the override, the URDF's, or the stand-in for a placeholder.
+fn velocity_of(
+    j: &crate::urdf::Joint,
+    config: &QuadrupedConfig,
+    stand_in: &StandIn,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<Real, UrdfError> {
+    if let Some(v) = config.servo.velocity_rad_s {
+        return Ok(v);
+    }
+    let velocity = j.velocity;
+    if !(velocity.is_nan() || velocity < 1.0) {
+        return Ok(velocity);
+    }
+    let el = format!("joint \"{}\" > limit", j.name);
+    if !config.servo.replace_placeholders && config.servo.enabled {
+        return Err(UrdfError::Unusable {
+            file: model.source.clone(),
+            message: format!(
+                "{el}: velocity {velocity} rad/s is too slow to walk; set servo.velocity_rad_s or servo.replace_placeholders"
+            ),
+        });
+    }
+    if !config.servo.replace_placeholders {
+        return Ok(velocity);
+    }
+    warnings.push(format!(
+        "{el}: velocity {velocity} rad/s looks like a placeholder; {:.2} rad/s stands in",
+        stand_in.velocity
+    ));
+    Ok(stand_in.velocity)
+}
+
+/// A leg joint's viscous damping: the override, the URDF's, or a tenth of torque / speed
+/// where the URDF's would absorb the whole torque below the speed limit.
+fn damping_of(
+    j: &crate::urdf::Joint,
+    config: &QuadrupedConfig,
+    effort: Real,
+    velocity: Real,
+    warnings: &mut Vec<String>,
+) -> Real {
+    if let Some(v) = config.servo.damping_nms {
+        return v;
+    }
+    let damping = j.damping;
+    if damping * velocity <= effort {
+        return damping;
+    }
+    let stand_in = 0.1 * effort / velocity;
+    let what = format!(
+        "joint \"{}\" > dynamics: damping {damping} N m s/rad absorbs the whole torque below the speed limit",
+        j.name
+    );
+    if config.servo.replace_placeholders {
+        warnings.push(format!("{what}; {stand_in:.4} stands in"));
+        stand_in
+    } else {
+        warnings.push(format!(
+            "{what}; a placeholder? (servo.damping_nms overrides it)"
+        ));
+        damping
+    }
 }
 
 /// A joint's PD gains: the config's, or derived from its servo's `effort` and the leg's
@@ -277,15 +341,15 @@ fn leg_inertias(model: &RobotModel, legs: &Legs, armature: Real) -> [Real; 12] {
         let mut frames = [Pose::IDENTITY; 3];
         let mut bodies = Vec::with_capacity(3);
         let mut parent_pose = Pose::IDENTITY;
-        for k in 0..3 {
+        for (k, frame) in frames.iter_mut().enumerate() {
             let j = &model.joints[leg.joints[k]];
-            frames[k] = parent_pose * pose[j.parent] * j.origin;
-            bodies.push(mass_of(model, &members(1 + 3 * l + k)).transform_by(&frames[k]));
-            parent_pose = frames[k];
+            *frame = parent_pose * pose[j.parent] * j.origin;
+            bodies.push(mass_of(model, &members(1 + 3 * l + k)).transform_by(frame));
+            parent_pose = *frame;
         }
-        for k in 0..3 {
-            let axis = frames[k].rotation * model.joints[leg.joints[k]].axis;
-            let pivot = frames[k].translation;
+        for (k, frame) in frames.iter().enumerate() {
+            let axis = frame.rotation * model.joints[leg.joints[k]].axis;
+            let pivot = frame.translation;
             for body in &bodies[k..] {
                 let lever = (body.local_com - pivot).cross(axis);
                 let spin = axis.dot(body.reconstruct_inertia_matrix() * axis);

@@ -9,7 +9,7 @@ mod watch;
 
 pub use config::{GaitConfig, GaitEvalSection, GaitObjectiveSection, GaitRobotSection};
 pub use objective::{GaitEpisode, GaitObjective, metric, servo_demand};
-pub use score::{GaitEvaluation, GaitScore, RobustnessRow, robustness_settings};
+pub use score::{GaitEvaluation, GaitScore, RobotSize, RobustnessRow, robustness_settings};
 pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_samples};
 
 use kestrel_config::ConfigFile;
@@ -226,13 +226,13 @@ impl Task for GaitTask {
         } else {
             self.robustness(evaluator, theta, sweep_seeds)
         };
-        GaitEvaluation::new(
-            &before,
-            &after,
-            seeds.len(),
-            self.config.env.episode_s,
-            sweep,
-        )
+        let robot = RobotSize {
+            mass_kg: f64::from(self.robot().model.mass()),
+            leg_length_m: f64::from(self.robot().legs.leg_length()),
+            hip_height_m: 0.5 * (theta[8] + theta[9]),
+        };
+        let length = self.config.env.episode_s;
+        GaitEvaluation::new(&before, &after, seeds.len(), length, sweep, robot)
     }
 
     fn watch(&self, params: &[f64], seed: u64) -> Result<GaitWatched, TaskError> {

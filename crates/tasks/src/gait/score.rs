@@ -120,6 +120,17 @@ pub fn robustness_settings(base: &QuadrupedConfig) -> Vec<(String, QuadrupedConf
     out
 }
 
+/// The robot's size, for comparing gaits of different robots.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RobotSize {
+    /// Total mass, kg.
+    pub mass_kg: f64,
+    /// Mean straight-leg length, m.
+    pub leg_length_m: f64,
+    /// The final gait's hip height (mean of its front and rear body heights), m.
+    pub hip_height_m: f64,
+}
+
 /// summary.json's `eval` for a gait run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GaitEvaluation {
@@ -159,6 +170,8 @@ pub struct GaitEvaluation {
     pub robust_falls: Option<u32>,
     /// Each setting of the sweep.
     pub robustness: Vec<RobustnessRow>,
+    /// The robot's size.
+    pub robot: RobotSize,
 }
 
 impl GaitEvaluation {
@@ -170,6 +183,7 @@ impl GaitEvaluation {
         episodes: usize,
         episode_s: f32,
         sweep: Vec<RobustnessRow>,
+        robot: RobotSize,
     ) -> Self {
         Self {
             objective: last.objective,
@@ -190,6 +204,7 @@ impl GaitEvaluation {
             robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
             robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
             robustness: sweep,
+            robot,
         }
     }
 }
