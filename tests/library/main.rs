@@ -5,3 +5,4 @@ mod episode_length;
 mod hover_physics;
 mod quadruped_fidelity;
 mod readme_example;
+mod time_to_gait;

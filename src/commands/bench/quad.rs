@@ -81,7 +81,14 @@ pub const TARGET_SPEED_M_S: f64 = 0.43;
 pub fn seconds_to_target(evaluator: &dyn Evaluator) -> anyhow::Result<Option<(f64, u64)>> {
     let config: GaitConfig = toml::from_str(GAIT_CONFIG)?;
     let robot = QuadrupedRobot::aibo(&config.env)?;
-    let task = GaitTask::with_robot(config, robot)?;
+    seconds_to_target_of(&GaitTask::with_robot(config, robot)?, evaluator)
+}
+
+/// [`seconds_to_target`] of any gait task.
+pub fn seconds_to_target_of(
+    task: &GaitTask,
+    evaluator: &dyn Evaluator,
+) -> anyhow::Result<Option<(f64, u64)>> {
     let search_config = task.search_config().clone();
     let mut search = Search::new(
         search_config.clone(),
