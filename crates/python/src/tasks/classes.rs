@@ -1,19 +1,24 @@
-//! The Python classes `HoverTask` and `GaitTask`: one macro, so that the two cannot drift.
+//! The Python classes `HoverTask` and `GaitTask`: one macro, so that the two cannot drift;
+//! a task's own methods (the gait's replay in another engine) are passed to it as a block.
 
 use std::path::PathBuf;
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{
+    AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods,
+    PyReadonlyArray1, PyReadonlyArray2,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple, PyType};
 
 use kestrel_optim::ExploreJob;
 use kestrel_tasks::{GaitTask, HoverTask, Task};
 
-use super::Built;
+use super::{Built, replay};
+use crate::errors::value_error;
 use crate::{arrays, convert, pools, wire};
 
 macro_rules! task_class {
-    ($class:ident, $task:ty, $name:literal, $doc:literal) => {
+    ($class:ident, $task:ty, $name:literal, $doc:literal $(, { $($own:tt)* })?) => {
         #[doc = $doc]
         #[pyclass(frozen, module = "kestrel_rl._native", name = $name)]
         pub struct $class(pub Built<$task>);
@@ -217,6 +222,8 @@ macro_rules! task_class {
                     self.held_out_episodes()
                 )
             }
+
+            $($($own)*)?
         }
     };
 }
@@ -231,5 +238,118 @@ task_class!(
     PyGaitTask,
     GaitTask,
     "GaitTask",
-    "The gait task: Kohl & Stone's 12-parameter trot on a URDF quadruped."
+    "The gait task: Kohl & Stone's 12-parameter trot on a URDF quadruped.",
+    {
+        /// The joint targets the gait of `params` sends at each control step of an episode
+        /// `seconds` long (default: the held-out `env.episode_s`), as float32
+        /// `[steps, 12]`, exactly the values an episode computes; row 0 is the starting
+        /// posture. `ValueError` if `params` are not a valid gait.
+        #[pyo3(signature = (params, seconds=None))]
+        fn gait_targets<'py>(
+            &self,
+            py: Python<'py>,
+            params: PyArrayLike1<'py, f64, AllowTypeChange>,
+            seconds: Option<f32>,
+        ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+            let params = arrays::vector("params", &params, Some(self.dim()))?;
+            let objective = self.0.task.gait();
+            let steps = replay::steps_in(objective.env_config(), seconds)?;
+            let targets = replay::gait_targets(objective, &params, steps).map_err(value_error)?;
+            let flat: Vec<f32> = targets.into_iter().flatten().collect();
+            PyArray1::from_vec(py, flat).reshape([steps, 12])
+        }
+
+        /// The posture (float32 `[12]`) the gait of `params` starts an episode standing in.
+        fn starting_posture<'py>(
+            &self,
+            py: Python<'py>,
+            params: PyArrayLike1<'py, f64, AllowTypeChange>,
+        ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+            let params = arrays::vector("params", &params, Some(self.dim()))?;
+            let posture =
+                replay::starting_posture(self.0.task.gait(), &params).map_err(value_error)?;
+            Ok(PyArray1::from_slice(py, &posture))
+        }
+
+        /// What a replay of the held-out episodes in another engine needs, as a dict: the
+        /// URDF, each leg joint's servo (name, effort, no-load speed, damping, limits, kp,
+        /// kd) in target order, the armature, time steps, friction range, fall rule, body
+        /// frame, hip centre, feet and the loader's warnings.
+        fn replay_setup<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            convert::to_python(py, &replay::replay_setup(self.0.task.gait()))
+        }
+
+        /// kestrel's episode of `targets` (`[steps, 12]`, one row per control step) under the
+        /// held-out settings on flat ground with friction `friction` (default: the middle of
+        /// `env.friction`), starting standing in `initial` (default: row 0), until the
+        /// targets run out or the robot falls. A dict: `metrics` (the env's), `friction`,
+        /// and per observation (the reset, then every step) `time_s`, `hip_position_m`
+        /// `[n, 3]`, `roll_pitch_deg` `[n, 2]` and `joint_positions` `[n, 12]`.
+        #[pyo3(signature = (targets, initial=None, friction=None))]
+        fn play<'py>(
+            &self,
+            py: Python<'py>,
+            targets: PyArrayLike2<'py, f32, AllowTypeChange>,
+            initial: Option<PyArrayLike1<'py, f32, AllowTypeChange>>,
+            friction: Option<f32>,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let (flat, rows) = arrays::matrix("targets", &targets, 12)?;
+            if rows == 0 {
+                return Err(value_error("targets must have at least one row"));
+            }
+            let targets: Vec<[f32; 12]> = flat
+                .chunks_exact(12)
+                .map(|row| std::array::from_fn(|i| row[i]))
+                .collect();
+            let initial = match initial {
+                Some(q) => {
+                    let q = arrays::vector("initial", &q, Some(12))?;
+                    std::array::from_fn(|i| q[i])
+                }
+                None => targets[0],
+            };
+            let objective = self.0.task.gait();
+            let config = objective.env_config();
+            let friction = replay::friction_or_middle(config, friction)?;
+            let flat_ground = replay::flat_config(config, friction, rows);
+            let played = py
+                .detach(|| replay::play(objective.robot(), flat_ground, initial, &targets))
+                .map_err(value_error)?;
+            played_dict(py, &played, friction)
+        }
+    }
 );
+
+/// [`replay::Played`] as the dict `GaitTask.play` returns.
+fn played_dict<'py>(
+    py: Python<'py>,
+    played: &replay::Played,
+    friction: f32,
+) -> PyResult<Bound<'py, PyDict>> {
+    let obs = &played.observations;
+    let n = obs.len();
+    let time: Vec<f32> = obs.iter().map(|o| o.time).collect();
+    let hips: Vec<f32> = obs.iter().flat_map(|o| o.torso_position).collect();
+    let tilt: Vec<f32> = obs
+        .iter()
+        .flat_map(|o| o.roll_pitch.map(f32::to_degrees))
+        .collect();
+    let q: Vec<f32> = obs.iter().flat_map(|o| o.joint_positions).collect();
+    let out = PyDict::new(py);
+    out.set_item("metrics", convert::to_python(py, &played.metrics)?)?;
+    out.set_item("friction", friction)?;
+    out.set_item("time_s", PyArray1::from_vec(py, time))?;
+    out.set_item(
+        "hip_position_m",
+        PyArray1::from_vec(py, hips).reshape([n, 3])?,
+    )?;
+    out.set_item(
+        "roll_pitch_deg",
+        PyArray1::from_vec(py, tilt).reshape([n, 2])?,
+    )?;
+    out.set_item(
+        "joint_positions",
+        PyArray1::from_vec(py, q).reshape([n, 12])?,
+    )?;
+    Ok(out)
+}

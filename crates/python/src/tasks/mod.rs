@@ -2,6 +2,7 @@
 //! batches run in Rust on this process's rayon pool with the GIL released.
 
 mod classes;
+mod replay;
 
 pub use classes::{PyGaitTask, PyHoverTask};
 
