@@ -244,7 +244,7 @@ pub fn first_difference(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use kestrel_optim::{AdamState, RolloutCounts};
+    use kestrel_optim::{AdamState, BestIterate, RolloutCounts};
 
     fn sample() -> Checkpoint {
         let state = SearchState {
@@ -261,6 +261,13 @@ mod tests {
                 diverged: 1,
                 steps: 4000,
             },
+            step_scale: 0.1 + 0.7,
+            objective: Some(-1.0 / 3.0),
+            best: Some(BestIterate {
+                theta: vec![1.0 / 7.0, 0.0, -2.0, 5e-310],
+                iteration: 0,
+                objective: -2.0f64.sqrt(),
+            }),
         };
         let mut config = toml::Table::new();
         config.insert("task".into(), "hover".into());
@@ -283,6 +290,8 @@ mod tests {
             seconds: 0.123456789,
             terminated: 3,
             diverged: 1,
+            halvings: 2,
+            step_scale: 0.25,
         });
         c
     }
@@ -300,6 +309,16 @@ mod tests {
         assert!(back.history[0].objective.is_nan());
         assert_eq!(back.history[0].seconds, c.history[0].seconds);
         assert_eq!(back.state.counts, c.state.counts);
+        // What a resumed search needs besides theta: its step scale, theta's known score,
+        // and the best iterate, to the bit.
+        assert_eq!(
+            back.state.step_scale.to_bits(),
+            c.state.step_scale.to_bits()
+        );
+        assert_eq!(back.state.objective, c.state.objective);
+        assert_eq!(back.state.best, c.state.best);
+        assert_eq!(back.history[0].halvings, 2);
+        assert_eq!(back.history[0].step_scale, 0.25);
         let err = Checkpoint::read(&dir, "gait").unwrap_err();
         assert!(err.message().contains("kestrel hover --resume"), "{err}");
         std::fs::remove_dir_all(dir).unwrap();

@@ -165,11 +165,12 @@ pub fn prepare(dir: &Path, force: bool) -> Result<(), InputError> {
 /// history.csv's text for `records`.
 pub fn history_csv(records: &[IterationRecord]) -> String {
     let mut out = String::from(
-        "iteration,objective,gradient_norm,step_norm,rollouts,seconds,terminated,diverged\n",
+        "iteration,objective,gradient_norm,step_norm,rollouts,seconds,terminated,diverged,\
+         halvings,step_scale\n",
     );
     for r in records {
         out.push_str(&format!(
-            "{},{},{},{},{},{:.3},{},{}\n",
+            "{},{},{},{},{},{:.3},{},{},{},{}\n",
             r.iteration,
             r.objective,
             r.gradient_norm,
@@ -177,7 +178,9 @@ pub fn history_csv(records: &[IterationRecord]) -> String {
             r.rollouts,
             r.seconds,
             r.terminated,
-            r.diverged
+            r.diverged,
+            r.halvings,
+            r.step_scale
         ));
     }
     out

@@ -26,13 +26,31 @@ const RUN: [&str; 10] = [
     "--threads=2",
 ];
 
+/// Common seeding with backtracking, a scaled first step and a selection set: what a
+/// resumed run needs beyond theta and Adam's moments (the best iterate so far, the step
+/// scale) is in play.
+const GUARDED: [&str; 8] = [
+    "--set",
+    "search.seeding=\"common\"",
+    "--set",
+    "search.backtracks=3",
+    "--set",
+    "search.first_step_gain=0.5",
+    "--set",
+    "search.selection_episodes=2",
+];
+
 fn hover_args(out: &Path) -> Vec<String> {
+    hover_args_with(out, &[])
+}
+
+fn hover_args_with(out: &Path, extra: &[&str]) -> Vec<String> {
     let mut args: Vec<String> = ["hover", "--config", "configs/hover.toml", "--out"]
         .iter()
         .map(|s| s.to_string())
         .collect();
     args.push(out.to_str().unwrap().to_owned());
-    args.extend(RUN.iter().map(|s| s.to_string()));
+    args.extend(RUN.iter().chain(extra).map(|s| s.to_string()));
     args
 }
 
@@ -98,7 +116,11 @@ fn history_without_time(dir: &Path) -> Vec<String> {
 
 /// An uninterrupted reference run into `dir`.
 fn reference(dir: &Path) {
-    let args = hover_args(dir);
+    reference_with(dir, &[]);
+}
+
+fn reference_with(dir: &Path, extra: &[&str]) {
+    let args = hover_args_with(dir, extra);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let o = kestrel(&args);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -127,7 +149,11 @@ fn assert_same_run(resumed: &Path, reference: &Path) {
 /// Stops a run with `signal` after a few iterations and checks what it leaves; returns
 /// the iterations it saved.
 fn interrupt_with(signal: &str, code: i32, dir: &Path) -> u64 {
-    let mut child = spawn(&hover_args(dir));
+    interrupt_run(signal, code, dir, &[])
+}
+
+fn interrupt_run(signal: &str, code: i32, dir: &Path, extra: &[&str]) -> u64 {
+    let mut child = spawn(&hover_args_with(dir, extra));
     wait_for_rows(&mut child, dir, 3);
     send(&child, signal);
     let o = finish(child);
@@ -185,6 +211,27 @@ fn sigterm_checkpoints_and_resume_ends_byte_identical_on_another_thread_count() 
     assert!(o.status.success(), "{}", stderr(&o));
     assert_same_run(&run, &whole);
     assert_eq!(summary(&run)["threads"], 1);
+    std::fs::remove_dir_all(run).unwrap();
+    std::fs::remove_dir_all(whole).unwrap();
+}
+
+#[test]
+fn resume_with_backtracking_and_a_selection_set_ends_byte_identical() {
+    let (run, whole) = (scratch("guarded"), scratch("guarded-ref"));
+    reference_with(&whole, &GUARDED);
+    let done = interrupt_run("INT", 130, &run, &GUARDED);
+    let checkpoint = Checkpoint::read(&run, "hover").unwrap();
+    let best = checkpoint
+        .state
+        .best
+        .expect("the best iterate is checkpointed");
+    assert!(best.iteration < done);
+    let o = finish(spawn(&resume_args(&run)));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_same_run(&run, &whole);
+    let s = summary(&run);
+    assert_eq!(s["final"]["selection"]["scenarios"], "selection");
+    assert_eq!(s["final"]["selection"]["episodes"], 2);
     std::fs::remove_dir_all(run).unwrap();
     std::fs::remove_dir_all(whole).unwrap();
 }

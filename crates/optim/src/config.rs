@@ -1,7 +1,7 @@
 //! The search's configuration: a plain struct read from the `[search]` table of a task
 //! config.
 
-use crate::{AdamParams, EstimatorSettings, Method, Seeding, StepRule};
+use crate::{AdamParams, EstimatorSettings, Keep, Method, Seeding, StepRule};
 use kestrel_config::{KeyError, check};
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +55,21 @@ pub struct SearchConfig {
     pub adam_beta2: f64,
     /// Adam's denominator guard. Default 1e-8.
     pub adam_epsilon: f64,
+    /// Which iterate a run ends with: the best it evaluated (default) or the last.
+    pub keep: Keep,
+    /// Scenarios of the selection set on which `keep = "best"` compares iterates under
+    /// `common` and `independent` seeding (under `fixed` the search's own scenarios decide).
+    /// Default: `episodes`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub selection_episodes: Option<usize>,
+    /// Halvings of a step that made theta's objective worse on the scenarios it was scored
+    /// on, before the step is given up; 0 (default) never checks a step.
+    pub backtracks: u32,
+    /// The first step is shortened, and every later step with it, until the gain the
+    /// gradient predicts for it is at most this fraction of |objective|. Unset (default):
+    /// steps are as the step rule makes them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_step_gain: Option<f64>,
 }
 
 impl Default for SearchConfig {
@@ -74,9 +89,16 @@ impl Default for SearchConfig {
             adam_beta1: adam.beta1,
             adam_beta2: adam.beta2,
             adam_epsilon: adam.epsilon,
+            keep: Keep::default(),
+            selection_episodes: None,
+            backtracks: 0,
+            first_step_gain: None,
         }
     }
 }
+
+/// More halvings than this shrink a step below any useful length (2^-30 of it).
+const MAX_BACKTRACKS: u32 = 30;
 
 fn positive(key: &str, v: f64) -> Result<(), KeyError> {
     check::positive(&format!("search.{key}"), v)
@@ -109,6 +131,12 @@ impl SearchConfig {
     pub fn perturbations(&self, dim: usize) -> usize {
         self.perturbations
             .unwrap_or_else(|| self.method.default_perturbations(dim))
+    }
+
+    /// Scenarios of the selection set in effect (see
+    /// [`SearchConfig::selection_episodes`](field@SearchConfig::selection_episodes)).
+    pub fn selection_episodes(&self) -> usize {
+        self.selection_episodes.unwrap_or(self.episodes)
     }
 
     /// Adam's hyper-parameters.
@@ -148,6 +176,24 @@ impl SearchConfig {
             if p == 0 {
                 return Err(KeyError::new("search.perturbations", "must be at least 1"));
             }
+        }
+        if self.selection_episodes == Some(0) {
+            return Err(KeyError::new(
+                "search.selection_episodes",
+                "must be at least 1",
+            ));
+        }
+        if self.backtracks > MAX_BACKTRACKS {
+            return Err(KeyError::new(
+                "search.backtracks",
+                format!(
+                    "must be at most {MAX_BACKTRACKS} (got {}): each halves the step",
+                    self.backtracks
+                ),
+            ));
+        }
+        if let Some(gain) = self.first_step_gain {
+            positive("first_step_gain", gain)?;
         }
         Ok(())
     }

@@ -13,7 +13,9 @@
 //!   central and least-squares finite differences, action- and parameter-space likelihood
 //!   ratio, and Kohl & Stone's search.
 //! - [`Search`] runs the loop from a [`SearchConfig`], with a serialisable [`SearchState`]
-//!   for checkpoints, and [`step::StepRule`]s: fixed, normalised, Adam.
+//!   for checkpoints, and [`step::StepRule`]s: fixed, normalised, Adam; [`backtrack`]
+//!   scales the first step to the objective and undoes steps that make it worse, and a run
+//!   ends with the best iterate it evaluated ([`Keep`], [`Search::chosen`]).
 //! - [`study`] measures each estimator's error against the number of rollouts.
 //! - [`testing`] has objectives with gradients known in closed form.
 //!
@@ -61,6 +63,8 @@
 
 #![warn(missing_docs)]
 
+pub mod backtrack;
+mod best;
 mod config;
 mod error;
 mod estimators;
@@ -74,6 +78,7 @@ pub mod step;
 pub mod study;
 pub mod testing;
 
+pub use best::{Basis, BestIterate, Chosen, Keep};
 pub use config::SearchConfig;
 pub use error::OptimError;
 pub use estimators::{Estimate, Estimator, EstimatorSettings, Method};

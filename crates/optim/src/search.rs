@@ -1,9 +1,11 @@
 //! The search loop: estimate, step, record, repeat; checkpointable at every iteration.
 
+use crate::backtrack::{Baseline, Tried, backtrack, first_step_scale, moved};
+use crate::best::{Basis, BestIterate, Chosen, Keep, keep_better, selection_score};
 use crate::step::scaled_step;
 use crate::{
     AdamState, Estimator, Evaluator, Objective, OptimError, ParamSpace, RolloutCounts,
-    SearchConfig, SeedStreams,
+    ScenarioPlan, SearchConfig, SeedStreams, Seeding,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -25,6 +27,36 @@ pub struct SearchState {
     pub iteration: u64,
     /// Rollouts run so far, with failures.
     pub counts: RolloutCounts,
+    /// The multiplier on the step rule's steps: 1 unless the first step was scaled to the
+    /// objective (`first_step_gain`, see [`crate::backtrack`]).
+    #[serde(default = "unit_scale")]
+    pub step_scale: f64,
+    /// theta's mean return on the scenarios the next iteration scores it on, where that is
+    /// already known (`fixed` seeding, after a backtracking step was accepted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objective: Option<f64>,
+    /// The best iterate evaluated so far, when the run keeps the best (`keep = "best"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best: Option<BestIterate>,
+}
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+impl SearchState {
+    /// The state of a search that has not started, at `theta`.
+    pub fn at(theta: Vec<f64>) -> Self {
+        Self {
+            theta,
+            adam: AdamState::default(),
+            iteration: 0,
+            counts: RolloutCounts::default(),
+            step_scale: 1.0,
+            objective: None,
+            best: None,
+        }
+    }
 }
 
 /// One row of the search's history.
@@ -47,6 +79,14 @@ pub struct IterationRecord {
     pub terminated: u64,
     /// Rollouts of this iteration that diverged (NaN etc.).
     pub diverged: u64,
+    /// Times this iteration's step was halved because it made theta's objective worse
+    /// (`backtracks`); a step halved `backtracks` times and still worse is not taken.
+    #[serde(default)]
+    pub halvings: u32,
+    /// The multiplier on the step rule's step that was tried last: the state's
+    /// [`step_scale`](SearchState::step_scale), halved `halvings` times.
+    #[serde(default = "unit_scale")]
+    pub step_scale: f64,
 }
 
 /// What the per-iteration callback asks of the search.
@@ -103,13 +143,7 @@ impl Search {
         space: ParamSpace,
         initial: Vec<f64>,
     ) -> Result<Self, OptimError> {
-        let state = SearchState {
-            theta: initial,
-            adam: AdamState::default(),
-            iteration: 0,
-            counts: RolloutCounts::default(),
-        };
-        Self::resume(config, space, state)
+        Self::resume(config, space, SearchState::at(initial))
     }
 
     /// Continue a search from a checkpointed `state`, with the config and space the run
@@ -122,6 +156,9 @@ impl Search {
         let dim = space.dim();
         config.validate_for(dim)?;
         space.check("initial parameters", &state.theta)?;
+        if let Some(best) = &state.best {
+            space.check("best parameters", &best.theta)?;
+        }
         Ok(Self {
             seeds: SeedStreams::new(config.seed),
             estimator: Estimator::new(config.estimator_settings(dim)),
@@ -172,13 +209,15 @@ impl Search {
         self.state.iteration >= self.config.iterations
     }
 
-    /// Run one iteration: estimate at theta, step, record.
+    /// Run one iteration: estimate at theta, keep theta if it is the best yet, step (with
+    /// backtracking if configured), record.
     pub fn step(
         &mut self,
         eval: &dyn Evaluator,
         objective: &dyn Objective,
     ) -> Result<IterationRecord, OptimError> {
         let iteration = self.state.iteration;
+        let known = self.state.objective.take();
         let estimate = self.estimator.estimate(
             eval,
             objective,
@@ -186,43 +225,174 @@ impl Search {
             &self.state.theta,
             &self.seeds,
             iteration,
-            true,
+            known.is_none(),
         )?;
+        let mut counts = estimate.counts;
+        let center = known.or(estimate.center_return).unwrap_or(f64::NAN);
+        counts += self.consider(eval, objective, center);
         let mut scaled = self.space.to_scaled(&estimate.gradient);
         // A task should score a diverged rollout with a finite penalty; if it did not, a
         // non-finite estimate must not poison theta: skip the step.
         if scaled.iter().any(|g| !g.is_finite()) {
             scaled.iter_mut().for_each(|g| *g = 0.0);
         }
-        let dx = scaled_step(
+        let mut dx = scaled_step(
             self.config.step_rule,
             self.config.scaled_step_size(),
             &self.config.adam(),
             &mut self.state.adam,
             &scaled,
         );
-        let mut step_norm2 = 0.0;
-        for (j, d) in dx.iter().enumerate() {
-            let s = self.space.scale()[j];
-            let old = self.state.theta[j];
-            let new = self.space.clamp_coord(j, old + d * s);
-            step_norm2 += ((new - old) / s).powi(2);
-            self.state.theta[j] = new;
+        if let (0, Some(gain)) = (iteration, self.config.first_step_gain) {
+            self.state.step_scale *= first_step_scale(gain, center, &scaled, &dx);
         }
+        dx.iter_mut().for_each(|d| *d *= self.state.step_scale);
+        let tried = self.take_step(eval, objective, center, dx);
+        counts += tried.counts;
+        self.state.theta = tried.theta;
         self.state.iteration += 1;
-        self.state.counts += estimate.counts;
+        self.state.counts += counts;
         let record = IterationRecord {
             iteration,
-            objective: estimate.center_return.unwrap_or(f64::NAN),
+            objective: center,
             gradient_norm: crate::linalg::norm(&scaled),
-            step_norm: step_norm2.sqrt(),
+            step_norm: tried.step_norm,
             rollouts: self.state.counts.rollouts,
             seconds: self.seconds_offset + self.started.elapsed().as_secs_f64(),
-            terminated: estimate.counts.terminated,
-            diverged: estimate.counts.diverged,
+            terminated: counts.terminated,
+            diverged: counts.diverged,
+            halvings: tried.halvings,
+            step_scale: self.state.step_scale * 0.5f64.powi(tried.halvings as i32),
         };
         self.history.push(record.clone());
         Ok(record)
+    }
+
+    /// Keeps theta as the best iterate if it is (`keep = "best"`): under `fixed` seeding by
+    /// `center`, its score on the search's scenarios; otherwise by its score on the
+    /// selection set, whose rollouts are returned.
+    fn consider(
+        &mut self,
+        eval: &dyn Evaluator,
+        objective: &dyn Objective,
+        center: f64,
+    ) -> RolloutCounts {
+        if self.config.keep == Keep::Last {
+            return RolloutCounts::default();
+        }
+        let (score, counts) = match Basis::of(self.config.seeding) {
+            Basis::Search => (center, RolloutCounts::default()),
+            Basis::Selection => selection_score(
+                eval,
+                objective,
+                &self.config,
+                &self.seeds,
+                &self.state.theta,
+            ),
+        };
+        let candidate = BestIterate {
+            theta: self.state.theta.clone(),
+            iteration: self.state.iteration,
+            objective: score,
+        };
+        keep_better(&mut self.state.best, candidate);
+        counts
+    }
+
+    /// Moves theta by `dx` (scale units): straight, or with backtracking against `center`,
+    /// theta's score on this iteration's scenarios.
+    fn take_step(
+        &mut self,
+        eval: &dyn Evaluator,
+        objective: &dyn Objective,
+        center: f64,
+        dx: Vec<f64>,
+    ) -> Tried {
+        if self.config.backtracks == 0 || !center.is_finite() {
+            let (theta, step_norm) = moved(&self.space, &self.state.theta, &dx);
+            return Tried {
+                theta,
+                step_norm,
+                objective: None,
+                halvings: 0,
+                counts: RolloutCounts::default(),
+            };
+        }
+        let plan = self.center_plan(self.state.iteration);
+        let from = Baseline {
+            theta: &self.state.theta,
+            objective: center,
+            seeds: plan.seeds_for(0),
+        };
+        let tried = backtrack(
+            eval,
+            objective,
+            &self.space,
+            &from,
+            dx,
+            self.config.backtracks,
+        );
+        // Only under `fixed` seeding are the next iteration's scenarios these ones; if no try
+        // was taken, theta and its score are as they were.
+        if self.config.seeding == Seeding::Fixed {
+            self.state.objective = Some(tried.objective.unwrap_or(center));
+        }
+        tried
+    }
+
+    /// The scenarios theta is scored on at `iteration` (the estimate's point 0).
+    fn center_plan(&self, iteration: u64) -> ScenarioPlan {
+        self.seeds
+            .scenario_plan(self.config.seeding, iteration, 1, self.config.episodes)
+    }
+
+    /// The iterate the run ends with (`keep`): the best evaluated, the final iterate
+    /// included (scored here where it has not been: on the search's scenarios under `fixed`
+    /// seeding, on the selection set otherwise), or the last.
+    pub fn chosen(&self, eval: &dyn Evaluator, objective: &dyn Objective) -> Chosen {
+        let last = |objective| BestIterate {
+            theta: self.state.theta.clone(),
+            iteration: self.state.iteration,
+            objective,
+        };
+        if self.config.keep == Keep::Last {
+            return Chosen {
+                iterate: last(f64::NAN),
+                keep: Keep::Last,
+                basis: None,
+                episodes: 0,
+                counts: RolloutCounts::default(),
+            };
+        }
+        let basis = Basis::of(self.config.seeding);
+        let (score, counts, episodes) = match (basis, self.state.objective) {
+            (Basis::Search, Some(known)) => (known, RolloutCounts::default(), self.config.episodes),
+            (Basis::Search, None) => {
+                let plan = self.center_plan(self.state.iteration);
+                let e = eval.evaluate(objective, &self.state.theta, plan.seeds_for(0));
+                (e.mean_return, e.counts, self.config.episodes)
+            }
+            (Basis::Selection, _) => {
+                let (score, counts) = selection_score(
+                    eval,
+                    objective,
+                    &self.config,
+                    &self.seeds,
+                    &self.state.theta,
+                );
+                (score, counts, self.config.selection_episodes())
+            }
+        };
+        let mut best = self.state.best.clone();
+        keep_better(&mut best, last(score));
+        Chosen {
+            // Nothing scored finite: the last iterate, as without bookkeeping.
+            iterate: best.unwrap_or_else(|| last(score)),
+            keep: Keep::Best,
+            basis: Some(basis),
+            episodes,
+            counts,
+        }
     }
 
     /// Run the remaining iterations, calling `callback` after each with its record and the

@@ -61,6 +61,9 @@ pub enum Stream {
     Perturbation,
     /// Master seeds of independent repetitions (the gradient study).
     Repetition,
+    /// The selection set on which a search under `common` or `independent` seeding compares
+    /// its iterates: never used by the search's estimates.
+    Selection,
 }
 
 impl Stream {
@@ -72,6 +75,7 @@ impl Stream {
             Stream::Exploration => 4,
             Stream::Perturbation => 5,
             Stream::Repetition => 6,
+            Stream::Selection => 7,
         }
     }
 }
@@ -148,6 +152,18 @@ impl SeedStreams {
     /// clear and these have it set.
     pub fn held_out_seeds(&self, n: usize) -> Vec<u64> {
         self.draw(Stream::HeldOut, 0, n)
+            .into_iter()
+            .map(|s| s | HELD_OUT_BIT)
+            .collect()
+    }
+
+    /// `n` selection scenario seeds: the set on which a search that keeps its best iterate
+    /// compares iterates under `common` and `independent` seeding. They have the top bit set,
+    /// so they are never seeds the search estimated on (a guarantee); they come from a
+    /// stream of their own, so they differ from [`held_out_seeds`](Self::held_out_seeds)
+    /// except by a chance of about `n * m / 2^63` for `m` held-out seeds.
+    pub fn selection_seeds(&self, n: usize) -> Vec<u64> {
+        self.draw(Stream::Selection, 0, n)
             .into_iter()
             .map(|s| s | HELD_OUT_BIT)
             .collect()

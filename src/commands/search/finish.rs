@@ -1,7 +1,7 @@
 //! The end of a run: the held-out evaluation, the watched episode, and the files that make
 //! the run directory complete (summary.json last).
 
-use kestrel_optim::{Evaluator, RolloutCounts};
+use kestrel_optim::{Basis, Chosen, Evaluator, RolloutCounts};
 use kestrel_tasks::{Evaluation, NamedParams, Task, Watched};
 use serde::Serialize;
 
@@ -11,6 +11,8 @@ use crate::run_dir;
 
 /// What the evaluation after the search found.
 pub(super) struct Results<T: Task> {
+    /// The iterate the run ends with (`search.keep`): what params.toml holds.
+    chosen: Chosen,
     evaluation: T::Evaluation,
     /// The first held-out episode of the final parameters (none if they are not a valid
     /// controller, which the search's bounds rule out for kestrel's tasks).
@@ -20,14 +22,16 @@ pub(super) struct Results<T: Task> {
     final_objective: f64,
 }
 
-/// Scores the initial and the final parameters on the same held-out scenarios, and records
-/// the final parameters' first held-out episode.
+/// Chooses the iterate the run ends with (the best evaluated, or the last), scores it and
+/// the initial parameters on the same held-out scenarios, and records its first held-out
+/// episode.
 pub(super) fn evaluate<T: CliTask>(
     run: &Prepared<T>,
     evaluator: &dyn Evaluator,
 ) -> anyhow::Result<Results<T>> {
     let task = &run.task;
-    let theta = &run.search.state().theta;
+    let chosen = run.search.chosen(evaluator, task.objective());
+    let theta = &chosen.iterate.theta;
     let seeds = task.held_out_seeds(task.held_out_episodes());
     let evaluation = task.evaluate(evaluator, task.initial(), theta, &seeds);
     let watched = match seeds.first().map(|&seed| task.watch(theta, seed)) {
@@ -38,15 +42,24 @@ pub(super) fn evaluate<T: CliTask>(
         }
         None => None,
     };
-    let config = task.search_config();
-    let next =
-        run.search
-            .seeds()
-            .scenario_plan(config.seeding, config.iterations, 1, config.episodes);
-    let final_objective = evaluator
-        .evaluate(task.objective(), theta, next.seeds_for(0))
-        .mean_return;
+    let final_objective = match chosen.basis {
+        // Chosen on exactly these scenarios: its score there is this.
+        Some(Basis::Search) => chosen.iterate.objective,
+        _ => {
+            let config = task.search_config();
+            let next = run.search.seeds().scenario_plan(
+                config.seeding,
+                config.iterations,
+                1,
+                config.episodes,
+            );
+            evaluator
+                .evaluate(task.objective(), theta, next.seeds_for(0))
+                .mean_return
+        }
+    };
     Ok(Results {
+        chosen,
         evaluation,
         watched,
         final_objective,
@@ -71,7 +84,7 @@ struct Summary<'a, E> {
     wall_seconds: f64,
     initial: Point<'a>,
     #[serde(rename = "final")]
-    last: Point<'a>,
+    last: Final<'a>,
     eval: &'a E,
     #[serde(skip_serializing_if = "Option::is_none")]
     robot: Option<&'a str>,
@@ -82,6 +95,47 @@ struct Summary<'a, E> {
 struct Point<'a> {
     objective: f64,
     params: NamedParams<'a>,
+}
+
+/// summary.json's `final`: the parameters the run ends with, and where they came from.
+#[derive(Serialize)]
+struct Final<'a> {
+    #[serde(flatten)]
+    point: Point<'a>,
+    /// Steps the search had taken to reach them (0: the initial point).
+    iteration: u64,
+    /// `search.keep`: "best" or "last".
+    keep: &'static str,
+    /// How "best" was decided (absent for "last").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    selection: Option<SelectionBlock>,
+}
+
+/// How the best iterate was chosen.
+#[derive(Serialize)]
+struct SelectionBlock {
+    /// "search": on the search's own (fixed) scenarios; "selection": on a selection set of
+    /// scenarios the search never estimated on.
+    scenarios: Basis,
+    /// Scenarios compared on.
+    episodes: usize,
+    /// The chosen parameters' mean return there.
+    objective: f64,
+}
+
+impl<'a> Final<'a> {
+    fn new(chosen: &Chosen, point: Point<'a>) -> Self {
+        Self {
+            point,
+            iteration: chosen.iterate.iteration,
+            keep: chosen.keep.name(),
+            selection: chosen.basis.map(|scenarios| SelectionBlock {
+                scenarios,
+                episodes: chosen.episodes,
+                objective: chosen.iterate.objective,
+            }),
+        }
+    }
 }
 
 /// Writes the results into the run directory, summary.json last: it marks the run complete.
@@ -101,7 +155,7 @@ pub(super) fn write<T: CliTask>(
         names: task.param_names(),
         values,
     };
-    let theta = &run.search.state().theta;
+    let theta = &results.chosen.iterate.theta;
     let params = run_dir::params_toml(T::NAME, named(theta))
         .map_err(|e| anyhow::anyhow!("{}: {e}", run.dir.join(run_dir::PARAMS).display()))?;
     write(run_dir::PARAMS, params.as_bytes())?;
@@ -139,10 +193,13 @@ pub(super) fn write<T: CliTask>(
             objective: history.first().map_or(f64::NAN, |r| r.objective),
             params: named(task.initial()),
         },
-        last: Point {
-            objective: results.final_objective,
-            params: named(theta),
-        },
+        last: Final::new(
+            &results.chosen,
+            Point {
+                objective: results.final_objective,
+                params: named(theta),
+            },
+        ),
         eval: &results.evaluation,
         robot: task.robot_name(),
     };

@@ -262,7 +262,9 @@ fn diverged_and_terminated_rollouts_are_counted() {
         .run(&eval, &Fragile, |_, _| Control::Continue)
         .unwrap();
     let counts = search.state().counts;
-    assert_eq!(counts.rollouts, 5 * 3 * 30); // centre + two sides, 30 episodes, 5 iterations
+    // Centre, two sides and the selection set's (keep = "best"), 30 episodes each, for 5
+    // iterations.
+    assert_eq!(counts.rollouts, 5 * 4 * 30);
     assert_eq!(counts.steps, counts.rollouts * 10);
     let d: u64 = search.history().iter().map(|r| r.diverged).sum();
     let t: u64 = search.history().iter().map(|r| r.terminated).sum();
