@@ -16,6 +16,8 @@ use kestrel_sim::Policy;
 use kestrel_sim::helicopter::{HoverAction, HoverObservation};
 use serde::{Deserialize, Serialize};
 
+use crate::hover_class::HoverClass;
+
 /// The parameters' names, th1 to th12 in order.
 pub const HOVER_PARAM_NAMES: [&str; 12] = [
     "collective_z",
@@ -69,6 +71,11 @@ pub struct HoverControllerConfig {
     pub position_limit_m: f64,
     /// Bound of the velocity saturations f4, f5, m/s.
     pub velocity_limit_m_s: f64,
+    /// The controller class: the lecture's 12 parameters, or 15 with integral action.
+    pub class: HoverClass,
+    /// Anti-windup of the `integral15` class: each integrated position error is clamped to
+    /// this many metre-seconds.
+    pub integral_limit_m_s: f64,
 }
 
 impl Default for HoverControllerConfig {
@@ -80,6 +87,8 @@ impl Default for HoverControllerConfig {
             trim_rudder: 0.0,
             position_limit_m: 10.0,
             velocity_limit_m_s: 5.0,
+            class: HoverClass::default(),
+            integral_limit_m_s: 20.0,
         }
     }
 }
@@ -97,7 +106,8 @@ impl HoverControllerConfig {
             within(key, v, -1.0, 1.0)?;
         }
         positive("position_limit_m", self.position_limit_m)?;
-        positive("velocity_limit_m_s", self.velocity_limit_m_s)
+        positive("velocity_limit_m_s", self.velocity_limit_m_s)?;
+        positive("integral_limit_m_s", self.integral_limit_m_s)
     }
 
     /// The trims in control order (aileron, elevator, rudder, collective).

@@ -1,6 +1,9 @@
 //! kestrel-policies: parameterised controllers for kestrel's tasks.
 //!
-//! - [`HoverController`]: the lecture's 12-parameter helicopter hover controller.
+//! - [`HoverController`]: the lecture's 12-parameter helicopter hover controller, and
+//!   [`IntegralHoverController`], the 15-parameter one with integral action on the position
+//!   error; [`HoverClass`] (`policy.class`) says which a search tunes, [`HoverPolicy`] flies
+//!   either.
 //! - [`GaitLocus`] and [`GaitController`]: Kohl & Stone's 12-parameter trot, with leg
 //!   inverse kinematics ([`LegIk`]) computed from whatever URDF is loaded.
 //!
@@ -13,6 +16,8 @@
 
 pub mod gait;
 pub mod hover;
+pub mod hover_class;
+pub mod hover_integral;
 pub mod ik;
 
 pub use gait::{GAIT_PARAM_NAMES, GaitController, GaitLocus};
@@ -20,5 +25,10 @@ pub use hover::{
     HOVER_PARAM_CONTROL, HOVER_PARAM_NAMES, HOVER_PARAM_SCALE, HoverController,
     HoverControllerConfig, WEAK_BASELINE,
 };
+pub use hover_class::{
+    HoverClass, HoverPolicy, INTEGRAL_INITIAL, INTEGRAL_PARAM_NAMES, INTEGRAL_PARAM_SCALE,
+    MAX_HOVER_PARAMS,
+};
+pub use hover_integral::{INTEGRAL_PARAM_CONTROL, IntegralHoverController};
 pub use ik::{IkSolution, LegIk};
 pub use kestrel_sim::Policy;

@@ -5,3 +5,4 @@ mod gait_ik;
 mod gait_locus;
 mod gait_walk;
 mod hover_flight;
+mod hover_integral;
