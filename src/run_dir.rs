@@ -257,7 +257,9 @@ pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, 
         .ok_or_else(|| InputError::new(format!("{file}: missing table [params]")))?;
     if let Some(unknown) = params.keys().find(|k| !names.contains(&k.as_str())) {
         return Err(InputError::new(format!(
-            "{file}: key `params.{unknown}` is not a {task} parameter (expected {names:?})"
+            "{file}: key `params.{unknown}` is not a parameter of this {task} config \
+             (expected {names:?}); read parameters with a config of the kind that wrote them, \
+             such as that run's config.toml"
         )));
     }
     names

@@ -9,6 +9,7 @@ mod gait_determinism;
 mod gradient;
 mod hover;
 mod hover_estimators;
+mod hover_wind;
 mod inspect;
 mod reliability;
 mod replay;

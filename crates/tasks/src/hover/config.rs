@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use kestrel_config::file::resolve;
 use kestrel_config::{ConfigFile, ConfigKind, KeyError};
 use kestrel_optim::SearchConfig;
-use kestrel_policies::{HOVER_PARAM_NAMES, HoverControllerConfig};
+use kestrel_policies::HoverControllerConfig;
 use kestrel_sim::helicopter::HoverEnvConfig;
 use serde::{Deserialize, Serialize};
 
@@ -33,10 +33,11 @@ pub struct HoverConfig {
     /// The environment: model constants, gusts, wind, crash rule, episode length.
     #[serde(default)]
     pub env: HoverEnvConfig,
-    /// The controller's trims and saturations.
+    /// The controller's class, trims and saturations.
     #[serde(default)]
     pub policy: HoverControllerConfig,
-    /// Initial parameters by name; any not given take the published weak baseline's value.
+    /// Initial parameters by name (the class's names); any not given take the class's
+    /// default (the published weak baseline, with slow integrators for `integral15`).
     #[serde(default)]
     pub initial: BTreeMap<String, f64>,
     /// The search.
@@ -68,7 +69,9 @@ impl HoverConfig {
     pub fn validate_task(&self) -> Result<(), KeyError> {
         self.env.validate().map_err(|e| e.within("env"))?;
         self.policy.validate().map_err(|e| e.within("policy"))?;
-        check_initial(&self.initial, &HOVER_PARAM_NAMES, "hover").map_err(|e| e.within("initial"))
+        let class = self.policy.class;
+        let task = format!("hover ({} class)", class.name());
+        check_initial(&self.initial, class.names(), &task).map_err(|e| e.within("initial"))
     }
 }
 
@@ -87,7 +90,7 @@ impl ConfigFile for HoverConfig {
 
     fn validate(&self) -> Result<(), KeyError> {
         self.validate_task()?;
-        self.search.validate_for(HOVER_PARAM_NAMES.len())?;
+        self.search.validate_for(self.policy.class.dim())?;
         self.eval.validate().map_err(|e| e.within("eval"))
     }
 

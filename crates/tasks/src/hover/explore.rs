@@ -1,12 +1,18 @@
 //! The hover objective as an [`ExploringObjective`]: Gaussian exploration on the four controls,
 //! for the action-space likelihood-ratio estimator (`search.method = "lr-action"`).
 //!
-//! The exploring policy sends `u_t = mu_theta(s_t) + sigma xi_t`, `xi_t ~ N(0, I_4)` drawn
+//! The exploring policy sends `u_t = mu_theta(h_t) + sigma xi_t`, `xi_t ~ N(0, I_4)` drawn
 //! from the exploration seed, where `mu_theta` is the controller's *unclipped* output (trims
-//! plus `theta_j * features_j`). The controller is linear in theta, so
-//! `d mu_c / d theta_j = features_j` for the control `c = HOVER_PARAM_CONTROL[j]` it drives
-//! and zero for the others, and the score is
-//! `grad_theta log N(u_t; mu_theta(s_t), sigma^2 I) = (xi_t[c_j] / sigma) features_j`.
+//! plus `theta_j * features_j`) given the observations so far `h_t`. Both classes are linear
+//! in theta given `h_t`: the lecture's features are functions of the current observation,
+//! and the `integral15` class's integrals (clamped on their own state, never on theta's
+//! contribution) of the observed position errors alone. So
+//! `d mu_c / d theta_j = features_j` for the control `c = controls[j]` it drives and zero
+//! for the others, and the score is
+//! `grad_theta log N(u_t; mu_theta(h_t), sigma^2 I) = (xi_t[c_j] / sigma) features_j`. The
+//! observations depend on theta only through the earlier actions, whose density the
+//! earlier steps' scores already account for: the likelihood ratio of a trajectory is the
+//! product of the policy's per-step densities, the dynamics' cancel.
 //!
 //! # The clip
 //! The helicopter clips every control to [-1, 1] (the environment's `step` does it). The
@@ -21,7 +27,7 @@
 //! flies.
 
 use kestrel_optim::{ExploredRollout, ExploringObjective, RolloutStatus, ScenarioRng};
-use kestrel_policies::{HOVER_PARAM_CONTROL, HoverController};
+use kestrel_policies::{HoverPolicy, MAX_HOVER_PARAMS};
 use kestrel_sim::helicopter::{FlightStatus, HoverAction, HoverEnv, HoverObservation};
 use kestrel_sim::{Observer, Policy, Step, run_episode};
 
@@ -36,11 +42,12 @@ impl ExploringObjective for HoverObjective {
         sigma: f64,
         out: &mut ExploredRollout,
     ) {
-        out.clear(HOVER_PARAM_CONTROL.len());
+        let controller = self.controller(params);
+        out.clear(controller.class().dim());
         // The policy writes each step's score and the observer its reward: one row each per
         // step, as `ExploredRollout::push_step` would.
         let mut policy = Exploring {
-            controller: self.controller(params),
+            controller,
             sigma,
             xi: ScenarioRng::new(exploration_seed),
             scores: &mut out.scores,
@@ -59,20 +66,29 @@ impl ExploringObjective for HoverObjective {
 
 /// The controller with Gaussian noise on its pre-clip controls, recording each step's score.
 struct Exploring<'a> {
-    controller: HoverController,
+    controller: HoverPolicy,
     sigma: f64,
     xi: ScenarioRng,
     scores: &'a mut Vec<f64>,
 }
 
 impl Policy<HoverObservation, HoverAction> for Exploring<'_> {
+    fn reset(&mut self) {
+        self.controller.reset();
+    }
+
     fn act(&mut self, obs: &HoverObservation) -> HoverAction {
-        let features = self.controller.features(obs);
-        let mean = self.controller.unclipped(obs);
+        let mut features = [0.0; MAX_HOVER_PARAMS];
+        let mean = self.controller.advance(obs, &mut features);
         let xi: [f64; 4] = std::array::from_fn(|_| self.xi.normal());
         let sigma = self.sigma;
-        self.scores
-            .extend((0..12).map(|j| xi[HOVER_PARAM_CONTROL[j]] / sigma * features[j]));
+        let controls = self.controller.class().controls();
+        self.scores.extend(
+            controls
+                .iter()
+                .zip(features)
+                .map(|(&c, feature)| xi[c] / sigma * feature),
+        );
         // The pre-clip Gaussian action; the environment clips it (see the module docs).
         std::array::from_fn(|c| mean[c] + sigma * xi[c])
     }
@@ -90,22 +106,57 @@ impl Observer<HoverEnv> for Rewards<'_> {
 #[cfg(test)]
 mod tests {
     use kestrel_optim::{ExploredRollout, ExploringObjective, Objective};
-    use kestrel_policies::{HoverControllerConfig, WEAK_BASELINE};
-    use kestrel_sim::helicopter::{HelicopterBody, HoverEnvConfig};
+    use kestrel_policies::{HoverClass, HoverControllerConfig, INTEGRAL_INITIAL, WEAK_BASELINE};
+    use kestrel_sim::helicopter::{HelicopterBody, HoverEnvConfig, WindKind};
 
     use super::HoverObjective;
 
-    fn objective() -> HoverObjective {
-        let env = HoverEnvConfig {
+    fn objective_of(class: HoverClass) -> HoverObjective {
+        let mut env = HoverEnvConfig {
             episode_steps: 50,
             ..HoverEnvConfig::default()
         };
-        HoverObjective::new(
-            HelicopterBody::bundled(),
-            env,
-            HoverControllerConfig::default(),
-        )
-        .unwrap()
+        env.wind.kind = WindKind::Constant;
+        let controller = HoverControllerConfig {
+            class,
+            ..HoverControllerConfig::default()
+        };
+        HoverObjective::new(HelicopterBody::bundled(), env, controller).unwrap()
+    }
+
+    fn objective() -> HoverObjective {
+        objective_of(HoverClass::Lecture12)
+    }
+
+    #[test]
+    fn the_integral_class_explores_with_its_own_exact_score() {
+        let objective = objective_of(HoverClass::Integral15);
+        assert_eq!(objective.dim(), 15);
+        // Tiny exploration flies the deterministic integral controller, episode after
+        // episode: the integrators are reset before each.
+        let mut out = ExploredRollout::default();
+        for _ in 0..2 {
+            objective.explore(&INTEGRAL_INITIAL, 7, 11, 1e-9, &mut out);
+            let deterministic = objective.rollout(&INTEGRAL_INITIAL, 7).episode_return;
+            let gap = (out.episode_return() - deterministic).abs();
+            assert!(gap < 1e-6 * deterministic.abs(), "{gap}");
+        }
+        // A step's score is (xi[c_j] / sigma) features_j. At the first step each integral
+        // holds one control period of its position error, and drives the same control (so
+        // multiplies the same xi) as that error's proportional gain: its score is dt times
+        // the proportional gain's. (From a start off the target, so that there is an error.)
+        let mut env = objective.env_config().clone();
+        env.start_offset_m = [1.0, -0.5, 0.25];
+        let controller = objective.controller_config().clone();
+        let objective = HoverObjective::new(HelicopterBody::bundled(), env, controller).unwrap();
+        objective.explore(&INTEGRAL_INITIAL, 7, 11, 0.1, &mut out);
+        assert_eq!(out.dim(), 15);
+        assert_eq!(out.scores.len(), 15 * out.steps());
+        let first = out.score(0);
+        for (integral, proportional) in [(12, 0), (13, 2), (14, 6)] {
+            let ratio = first[integral] / first[proportional];
+            assert!((ratio - 0.1).abs() < 1e-12, "dt times the error: {ratio}");
+        }
     }
 
     #[test]

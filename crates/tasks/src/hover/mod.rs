@@ -1,31 +1,36 @@
-//! The hover task: the lecture's 12-parameter controller flying the rapier helicopter in
-//! the published gusts; scored by the episode return, the RMS position error and crashes.
+//! The hover task: the lecture's 12-parameter controller (or the 15-parameter one with
+//! integral action, `policy.class`) flying the rapier helicopter in the published gusts;
+//! scored by the episode return, the RMS position error and crashes, in the config's wind
+//! and in each competition wind.
 
 mod config;
 mod explore;
 mod objective;
 mod score;
 mod watch;
+mod wind;
 
 pub use config::{HoverConfig, HoverRobotSection};
 pub use objective::{HoverObjective, metric};
 pub use score::{HoverEvaluation, HoverScore};
 pub use watch::{HoverTrajectoryRow, HoverWatched};
+pub use wind::{WIND_SWEEP, WindRow, wind_settings};
 
-use kestrel_config::ConfigFile;
+use kestrel_config::{ConfigFile, KeyError};
 use kestrel_optim::{Evaluator, Objective, ParamSpace, SearchConfig};
-use kestrel_policies::{HOVER_PARAM_NAMES, HOVER_PARAM_SCALE, WEAK_BASELINE};
 use kestrel_sim::helicopter::HelicopterBody;
 
 use crate::params::with_initial;
 use crate::{EpisodeLength, Task, TaskError};
 
-/// The hover task, built from a [`HoverConfig`].
+/// The hover task, built from a [`HoverConfig`]: the search objective and one objective per
+/// wind of the held-out wind sweep.
 pub struct HoverTask {
     config: HoverConfig,
     space: ParamSpace,
     initial: Vec<f64>,
     objective: HoverObjective,
+    wind: Vec<(String, HoverObjective)>,
 }
 
 impl HoverTask {
@@ -44,6 +49,23 @@ impl HoverTask {
             None => Ok(HelicopterBody::bundled()),
         }
     }
+
+    /// The initial and the final parameters in each wind of the sweep, on `seeds`.
+    pub fn wind_sweep(
+        &self,
+        evaluator: &dyn Evaluator,
+        initial: &[f64],
+        theta: &[f64],
+        seeds: &[u64],
+    ) -> Vec<WindRow> {
+        self.wind
+            .iter()
+            .map(|(setting, objective)| {
+                let score = |params| HoverScore::of(&evaluator.evaluate(objective, params, seeds));
+                WindRow::new(setting, &score(initial), &score(theta))
+            })
+            .collect()
+    }
 }
 
 impl Task for HoverTask {
@@ -56,16 +78,25 @@ impl Task for HoverTask {
     fn new(config: HoverConfig) -> Result<Self, TaskError> {
         config.validate()?;
         let body = Self::load_body(&config)?;
-        let objective = HoverObjective::new(body, config.env.clone(), config.policy.clone())
-            .map_err(|e| e.within("env"))?;
-        let initial = with_initial(&HOVER_PARAM_NAMES, &WEAK_BASELINE, &config.initial);
-        let space = ParamSpace::new(HOVER_PARAM_SCALE.to_vec())
+        let objective_in = |env| {
+            HoverObjective::new(body.clone(), env, config.policy.clone())
+                .map_err(|e| e.within("env"))
+        };
+        let objective = objective_in(config.env.clone())?;
+        let wind = wind_settings(&config.env)
+            .into_iter()
+            .map(|(setting, env)| Ok((setting, objective_in(env)?)))
+            .collect::<Result<_, KeyError>>()?;
+        let class = config.policy.class;
+        let initial = with_initial(class.names(), class.default_initial(), &config.initial);
+        let space = ParamSpace::new(class.scale().to_vec())
             .expect("the hover scales are positive constants");
         Ok(Self {
             config,
             space,
             initial,
             objective,
+            wind,
         })
     }
 
@@ -86,7 +117,7 @@ impl Task for HoverTask {
     }
 
     fn param_names(&self) -> &'static [&'static str] {
-        &HOVER_PARAM_NAMES
+        self.config.policy.class.names()
     }
 
     fn space(&self) -> &ParamSpace {
@@ -102,7 +133,9 @@ impl Task for HoverTask {
     }
 
     fn objectives(&self) -> Vec<&dyn Objective> {
-        vec![&self.objective]
+        let mut all: Vec<&dyn Objective> = vec![&self.objective];
+        all.extend(self.wind.iter().map(|(_, o)| o as &dyn Objective));
+        all
     }
 
     fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> HoverScore {
@@ -118,7 +151,14 @@ impl Task for HoverTask {
     ) -> HoverEvaluation {
         let before = self.score(evaluator, initial, seeds);
         let after = self.score(evaluator, theta, seeds);
-        HoverEvaluation::new(&before, &after, seeds.len(), self.config.env.episode_steps)
+        let wind = self.wind_sweep(evaluator, initial, theta, seeds);
+        HoverEvaluation::new(
+            &before,
+            &after,
+            seeds.len(),
+            self.config.env.episode_steps,
+            wind,
+        )
     }
 
     fn watch(&self, params: &[f64], seed: u64) -> Result<HoverWatched, TaskError> {
@@ -179,6 +219,33 @@ mod tests {
         assert!(
             crashed.objective < 100.0 * one.objective,
             "{crashed:?} vs {one:?}"
+        );
+    }
+
+    #[test]
+    fn the_integral_class_has_its_own_names_space_and_initial_point() {
+        let mut config = HoverConfig::default();
+        config.env.episode_steps = 60;
+        config.policy.class = kestrel_policies::HoverClass::Integral15;
+        config.initial.insert("aileron_iy".into(), 0.003);
+        let task = HoverTask::new(config).unwrap();
+        assert_eq!(task.param_names().len(), 15);
+        assert_eq!(task.param_names()[14], "aileron_iy");
+        assert_eq!(task.space().dim(), 15);
+        assert_eq!(task.objective().dim(), 15);
+        let mut expected = kestrel_policies::INTEGRAL_INITIAL;
+        expected[14] = 0.003;
+        assert_eq!(task.initial(), &expected[..]);
+        assert!(task.objectives().iter().all(|o| o.dim() == 15));
+        let watched = task.watch(task.initial(), 1).unwrap();
+        assert_eq!(watched.rows().len(), 60);
+        // An integral gain is no parameter of the lecture's class.
+        let mut config = HoverConfig::default();
+        config.initial.insert("aileron_iy".into(), 0.003);
+        let e = HoverTask::new(config).err().expect("refused");
+        assert!(
+            matches!(&e, TaskError::Config(k) if k.key == "initial.aileron_iy"),
+            "{e}"
         );
     }
 

@@ -1,8 +1,9 @@
-//! The hover search objective: the 12-parameter controller flying the rapier helicopter.
+//! The hover search objective: the controller of the config's class flying the rapier
+//! helicopter.
 
 use kestrel_config::KeyError;
 use kestrel_optim::{ExploringObjective, Objective, Rollout, RolloutStatus};
-use kestrel_policies::{HoverController, HoverControllerConfig};
+use kestrel_policies::{HoverControllerConfig, HoverPolicy};
 use kestrel_sim::helicopter::{
     FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig, HoverOutcome,
 };
@@ -62,11 +63,15 @@ impl HoverObjective {
         &self.env
     }
 
-    /// The controller with parameters `params` (12 values).
-    pub fn controller(&self, params: &[f64]) -> HoverController {
-        let mut theta = [0.0; 12];
-        theta.copy_from_slice(params);
-        HoverController::new(theta, self.controller.clone())
+    /// The controller of the config's class with parameters `params` (as many as the class
+    /// has), its integrators (if any) at rest.
+    pub fn controller(&self, params: &[f64]) -> HoverPolicy {
+        HoverPolicy::new(params, self.controller.clone(), self.env.control_period_s)
+    }
+
+    /// The controller's fixed settings, its class included.
+    pub fn controller_config(&self) -> &HoverControllerConfig {
+        &self.controller
     }
 
     /// A fresh environment (the pool's are reused).
@@ -117,7 +122,7 @@ pub(crate) fn rollout_of(episode: &Episode<HoverOutcome>) -> Rollout {
 
 impl Objective for HoverObjective {
     fn dim(&self) -> usize {
-        12
+        self.controller.class.dim()
     }
 
     fn rollout(&self, params: &[f64], scenario_seed: u64) -> Rollout {

@@ -6,6 +6,7 @@ use kestrel_optim::{Evaluation, RolloutStatus};
 use serde::Serialize;
 
 use super::objective::metric;
+use super::wind::WindRow;
 
 /// The held-out metrics of one parameter vector.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -70,15 +71,19 @@ pub struct HoverEvaluation {
     pub crashes: u32,
     /// Episodes of the initial parameters that crashed.
     pub initial_crashes: u32,
+    /// The initial and final parameters in each wind of the sweep, on the same episodes.
+    pub wind: Vec<WindRow>,
 }
 
 impl HoverEvaluation {
-    /// The block for `initial` and `last` scored on `episodes` episodes of `episode_steps`.
+    /// The block for `initial` and `last` scored on `episodes` episodes of `episode_steps`,
+    /// with the `wind` sweep.
     pub fn new(
         initial: &HoverScore,
         last: &HoverScore,
         episodes: usize,
         episode_steps: u32,
+        wind: Vec<WindRow>,
     ) -> Self {
         Self {
             objective: last.objective,
@@ -89,6 +94,7 @@ impl HoverEvaluation {
             initial_rms_position_m: initial.rms_position_m,
             crashes: last.crashes,
             initial_crashes: initial.crashes,
+            wind,
         }
     }
 }
@@ -114,6 +120,22 @@ impl fmt::Display for HoverEvaluation {
             self.initial_rms_position_m,
             self.crashes,
             self.initial_crashes
-        )
+        )?;
+        for w in &self.wind {
+            write!(
+                f,
+                "\n  {:<16} objective {:.3} (initial {:.3}, ratio of costs {:.3}), rms position \
+                 {:.3} m (initial {:.3} m), crashes {} (initial {})",
+                w.setting,
+                w.objective,
+                w.initial_objective,
+                w.objective / w.initial_objective,
+                w.rms_position_m,
+                w.initial_rms_position_m,
+                w.crashes,
+                w.initial_crashes
+            )?;
+        }
+        Ok(())
     }
 }
