@@ -1,10 +1,11 @@
 //! checkpoint.toml: the resumable state of a search run.
 //!
 //! A checkpoint holds everything the rest of the run depends on: the fully resolved config,
-//! the search state (parameters, Adam's moments, iteration, rollout counts), the history so
-//! far, and fingerprints of the files the config names (the URDF). Every seed is derived
-//! from (master seed, iteration), so resuming from it continues exactly the run that was
-//! interrupted, and the final params.toml is byte-identical to an uninterrupted run's.
+//! the search state (parameters, Adam's moments, iteration, rollout counts, step scale, best
+//! iterate), the history so far, and fingerprints of the files the config names (the URDF).
+//! Every seed is derived from (master seed, iteration), so resuming from it continues
+//! exactly the run that was interrupted, and the final params.toml is byte-identical to an
+//! uninterrupted run's.
 //!
 //! It is TOML because TOML round-trips every `f64` exactly (NaN and infinities included),
 //! and a checkpoint one bit off would resume a different run. It is rewritten atomically
