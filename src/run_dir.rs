@@ -165,11 +165,12 @@ pub fn prepare(dir: &Path, force: bool) -> Result<(), InputError> {
 /// history.csv's text for `records`.
 pub fn history_csv(records: &[IterationRecord]) -> String {
     let mut out = String::from(
-        "iteration,objective,gradient_norm,step_norm,rollouts,seconds,terminated,diverged\n",
+        "iteration,objective,gradient_norm,step_norm,rollouts,seconds,terminated,diverged,\
+         halvings,step_scale\n",
     );
     for r in records {
         out.push_str(&format!(
-            "{},{},{},{},{},{:.3},{},{}\n",
+            "{},{},{},{},{},{:.3},{},{},{},{}\n",
             r.iteration,
             r.objective,
             r.gradient_norm,
@@ -177,7 +178,9 @@ pub fn history_csv(records: &[IterationRecord]) -> String {
             r.rollouts,
             r.seconds,
             r.terminated,
-            r.diverged
+            r.diverged,
+            r.halvings,
+            r.step_scale
         ));
     }
     out
@@ -254,7 +257,9 @@ pub fn read_params(path: &Path, task: &str, names: &[&str]) -> Result<Vec<f64>, 
         .ok_or_else(|| InputError::new(format!("{file}: missing table [params]")))?;
     if let Some(unknown) = params.keys().find(|k| !names.contains(&k.as_str())) {
         return Err(InputError::new(format!(
-            "{file}: key `params.{unknown}` is not a {task} parameter (expected {names:?})"
+            "{file}: key `params.{unknown}` is not a parameter of this {task} config \
+             (expected {names:?}); read parameters with a config of the kind that wrote them, \
+             such as that run's config.toml"
         )));
     }
     names
