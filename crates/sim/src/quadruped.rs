@@ -207,6 +207,7 @@ impl QuadrupedEnv {
         let params = IntegrationParameters {
             dt: config.dt,
             num_solver_iterations: config.solver_iterations,
+            num_internal_pgs_iterations: config.pgs_iterations,
             ..Default::default()
         };
         let sets = template.clone();

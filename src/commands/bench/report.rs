@@ -143,6 +143,7 @@ fn settings(f: &Fixtures, rounds: u16) -> Value {
         "policy": "weak baseline",
         "quad_dt_s": round6(quad.dt),
         "quad_solver_iterations": quad.solver_iterations,
+        "quad_pgs_iterations": quad.pgs_iterations,
         "quad_control_substeps": quad.control_substeps,
         "quad_episode_s": round6(quad.episode_s),
         "quad_episodes_per_round": QUAD_EPISODES,
@@ -236,10 +237,11 @@ pub(super) fn print_table(out: &Value, threads: usize) {
             f("parallel_efficiency")
         ),
         format!(
-            "  quadruped, trotting        {:>12.0} steps/s   (dt {} s, {} solver iterations)",
+            "  quadruped, trotting        {:>12.0} steps/s   (dt {} s, {} solver x {} PGS iterations)",
             f("quad_steps_per_s"),
             s["quad_dt_s"],
-            s["quad_solver_iterations"]
+            s["quad_solver_iterations"],
+            s["quad_pgs_iterations"]
         ),
         format!(
             "  quadruped, standing        {:>12.0} steps/s",

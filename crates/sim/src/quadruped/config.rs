@@ -141,13 +141,18 @@ pub struct QuadrupedConfig {
     pub dt: Real,
     /// rapier solver iterations per step.
     pub solver_iterations: usize,
+    /// Projected Gauss-Seidel sweeps over the constraints in each solver iteration (rapier's
+    /// `num_internal_pgs_iterations`). A second sweep reuses the iteration's multibody mass
+    /// matrix, the step's dominant cost, and settles the motors' damping against the
+    /// contacts: with one, a standing robot with critically damped servos creeps 6 mm/s.
+    pub pgs_iterations: usize,
     /// Physics steps per control step (one `Env::step`).
     pub control_substeps: usize,
     /// PD position gain of the joint motors, N m/rad (force-based: physical units), or
-    /// `auto`: each joint's servo effort at a 0.1 rad error.
+    /// `auto` (the default): each joint's servo effort at a 0.1 rad error.
     pub kp: Gain,
-    /// PD velocity gain of the joint motors, N m s/rad, or `auto`: each joint critically
-    /// damped (2 sqrt(kp I), I the leg's inertia about the joint plus the armature).
+    /// PD velocity gain of the joint motors, N m s/rad, or `auto` (the default): each joint
+    /// critically damped (2 sqrt(kp I), I the leg's inertia about the joint plus the armature).
     pub kd: Gain,
     /// Rotor armature (reflected inertia) added on every leg joint, kg m^2.
     pub armature: Real,
@@ -175,9 +180,10 @@ impl Default for QuadrupedConfig {
         Self {
             dt: 0.005,
             solver_iterations: 1,
+            pgs_iterations: 2,
             control_substeps: 2,
-            kp: Gain::Value(12.0),
-            kd: Gain::Value(0.1),
+            kp: Gain::Auto,
+            kd: Gain::Auto,
             armature: 0.001,
             servo: ServoConfig::default(),
             terrain: TerrainConfig::Flat,
@@ -202,6 +208,11 @@ impl QuadrupedConfig {
             (1..=64).contains(&self.solver_iterations),
             "solver_iterations",
             || format!("must be 1 to 64 (got {})", self.solver_iterations),
+        )?;
+        require(
+            (1..=64).contains(&self.pgs_iterations),
+            "pgs_iterations",
+            || format!("must be 1 to 64 (got {})", self.pgs_iterations),
         )?;
         require(
             (1..=100).contains(&self.control_substeps),

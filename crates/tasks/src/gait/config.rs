@@ -68,22 +68,21 @@ pub struct GaitObjectiveSection {
     pub servo_demand_penalty_m_s: f64,
     /// Servo demand allowed without penalty (peak commanded joint speed over no-load speed).
     pub servo_demand_allowance: f64,
-    /// Length of the search's episodes, s; unset: `env.episode_s`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub search_episode_s: Option<f32>,
+    /// Length of the search's episodes, s (the held-out episodes last `env.episode_s`).
+    pub search_episode_s: f32,
 }
 
 impl Default for GaitObjectiveSection {
     fn default() -> Self {
         Self {
             fall_penalty_m_s: 0.5,
-            saturation_penalty_m_s: 0.0,
-            saturation_allowance: 0.1,
-            slip_penalty: 0.0,
-            slip_allowance_m_s: 0.03,
+            saturation_penalty_m_s: 0.5,
+            saturation_allowance: 0.3,
+            slip_penalty: 1.0,
+            slip_allowance_m_s: 0.05,
             servo_demand_penalty_m_s: 0.0,
             servo_demand_allowance: 0.7,
-            search_episode_s: None,
+            search_episode_s: 3.0,
         }
     }
 }
@@ -98,9 +97,7 @@ impl GaitObjectiveSection {
         non_negative("slip_allowance_m_s", self.slip_allowance_m_s)?;
         non_negative("servo_demand_penalty_m_s", self.servo_demand_penalty_m_s)?;
         non_negative("servo_demand_allowance", self.servo_demand_allowance)?;
-        if let Some(s) = self.search_episode_s {
-            positive("search_episode_s", s)?;
-        }
+        positive("search_episode_s", self.search_episode_s)?;
         Ok(())
     }
 }

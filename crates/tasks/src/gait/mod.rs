@@ -53,10 +53,7 @@ impl GaitTask {
             })
             .collect();
         let mut search_env = config.env.clone();
-        search_env.episode_s = config
-            .objective
-            .search_episode_s
-            .unwrap_or(search_env.episode_s);
+        search_env.episode_s = config.objective.search_episode_s;
         let search = GaitObjective::new(robot.clone(), search_env, config.objective.clone());
         let held_out = GaitObjective::new(robot, config.env.clone(), config.objective.clone());
         Ok(Self {

@@ -232,7 +232,7 @@ mod tests {
                 slip_allowance_m_s: 0.03,
                 servo_demand_penalty_m_s: 1.0,
                 servo_demand_allowance: 0.7,
-                search_episode_s: None,
+                search_episode_s: 3.0,
             },
         );
         let s = f64::from(t.env_config().episode_s);
@@ -267,10 +267,22 @@ mod tests {
     }
 
     #[test]
-    fn the_default_objective_has_no_saturation_term() {
+    fn the_default_objective_charges_saturation_and_slip_beyond_their_allowances() {
         let t = objective(QuadrupedConfig::default(), GaitObjectiveSection::default());
         let s = f64::from(t.env_config().episode_s);
-        assert!((t.episode_score(&ran(2.0, false, 0.9)) - 2.0 / s).abs() < 1e-9);
+        // Within the allowances (30% saturation, 0.05 m/s slip) a gait scores its speed.
+        assert!((t.episode_score(&ran(2.0, false, 0.25)) - 2.0 / s).abs() < 1e-9);
+        // Beyond them, 0.5 m/s per unit of saturation and 1 m/s per m/s of slip.
+        let saturated = 0.5 * (f64::from(0.9f32) - 0.3);
+        assert!((t.episode_score(&ran(2.0, false, 0.9)) - (2.0 / s - saturated)).abs() < 1e-9);
+        let slipping = EpisodeMetrics {
+            distance_m: 2.0,
+            foot_slip_m_s: 0.15,
+            ..Default::default()
+        };
+        let slip = f64::from(0.15f32) - 0.05;
+        let score = t.episode_score(&GaitEpisode::Ran(slipping, 0.5));
+        assert!((score - (2.0 / s - slip)).abs() < 1e-9, "{score}");
     }
 
     #[test]
