@@ -71,10 +71,16 @@ def comparisons(task):
 
 def test_the_targets_replayed_in_kestrel_are_the_gaits_own_episode(gait_toml):
     # The exposed trajectory is what an episode sends: played back, it walks exactly as far
-    # as the task's own episode on the same (fixed) friction.
-    task = kestrel_rl.GaitTask.from_config(
-        gait_toml, overrides={"env.friction": [0.85, 0.85], "env.episode_s": 2.0}
-    )
+    # as the task's own episode on the same (fixed) friction. The search's episodes are made
+    # as long as the held-out ones, and its penalties are off, so that its return is speed.
+    overrides = {
+        "env.friction": [0.85, 0.85],
+        "env.episode_s": 2.0,
+        "objective.search_episode_s": 2.0,
+        "objective.saturation_penalty_m_s": 0.0,
+        "objective.slip_penalty": 0.0,
+    }
+    task = kestrel_rl.GaitTask.from_config(gait_toml, overrides=overrides)
     for params in (task.initial, LEARNED_GAIT):
         targets = task.gait_targets(params)
         assert targets.shape == (200, 12) and targets.dtype == np.float32

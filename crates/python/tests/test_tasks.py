@@ -10,7 +10,14 @@ import numpy as np
 import pytest
 
 #: A short gait: 1 s episodes, 3 held-out ones, no robustness sweep.
-SHORT_GAIT = {"env.episode_s": 1.0, "eval.episodes": 3, "eval.robustness_episodes": 0}
+#: Short gait episodes, the search's as long as the held-out ones (so that the mean of
+#: `evaluate` on held-out seeds is `heldout`'s objective).
+SHORT_GAIT = {
+    "env.episode_s": 1.0,
+    "objective.search_episode_s": 1.0,
+    "eval.episodes": 3,
+    "eval.robustness_episodes": 0,
+}
 
 
 @pytest.fixture(scope="module")
