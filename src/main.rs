@@ -3,22 +3,17 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use kestrel::cli::{Cli, Command};
+use kestrel::cli::Cli;
 use kestrel::commands;
+use kestrel::commands::backend::Backend;
 use kestrel::error::{exit, exit_code};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match &cli.command {
-        Command::Hover(args) => commands::hover::run(args),
-        Command::Gait(args) => commands::gait::run(args),
-        Command::Eval(args) => commands::eval::run(args),
-        Command::Gradient(args) => commands::gradient::run(args),
-        Command::Inspect(args) => commands::inspect::run(args),
-        Command::Bench(args) => commands::bench::run(args),
-        Command::Replay(args) => commands::replay::run(&args.run_dir, args.out.as_deref())
-            .map(|page| println!("{}", page.display())),
-    };
+    // Under an MPI launcher every rank parses the same arguments; the backend says whether
+    // this one runs the command (rank 0) or serves it. MPI ends when the backend is dropped.
+    let result =
+        Backend::from_environment().and_then(|backend| commands::run(&cli.command, &backend));
     match result {
         Ok(()) => ExitCode::from(exit::OK),
         Err(e) => {

@@ -7,8 +7,13 @@
 //! Every batch runs through an [`Evaluator`], as a search's do.
 
 mod cpu;
+#[cfg(feature = "mpi")]
+mod mpi;
 pub mod quad;
 mod report;
+
+#[cfg(feature = "mpi")]
+pub use mpi::serve;
 
 use std::time::Instant;
 
@@ -160,6 +165,37 @@ impl Fixtures {
 
 /// Runs `kestrel bench`.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    let (out, threads) = measure(args)?;
+    print(args, &out, threads)
+}
+
+/// Runs `kestrel bench` on rank 0 of an MPI job: the figures of one process (the other
+/// ranks idle), then the `mpi` object.
+#[cfg(feature = "mpi")]
+pub fn run_mpi(args: &BenchArgs, session: &kestrel_mpi::Session<'_>) -> anyhow::Result<()> {
+    let (mut out, threads) = measure(args)?;
+    let figures = mpi::measure(args, session)?;
+    if let Some(object) = out.as_object_mut() {
+        object.insert("mpi".into(), figures);
+    }
+    print(args, &out, threads)
+}
+
+fn print(args: &BenchArgs, out: &serde_json::Value, threads: usize) -> anyhow::Result<()> {
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(out)?);
+    } else {
+        report::print_table(out, threads);
+        #[cfg(feature = "mpi")]
+        if let Some(figures) = out.get("mpi") {
+            println!("mpi: {}", serde_json::to_string_pretty(figures)?);
+        }
+    }
+    Ok(())
+}
+
+/// Every figure of one process, and the thread count of its all-threads figures.
+fn measure(args: &BenchArgs) -> anyhow::Result<(serde_json::Value, usize)> {
     let threads = args.threads.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         usize::from,
@@ -172,13 +208,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         rounds.push(fixtures.round()?);
     }
     let loads = [load_before, report::load_average()];
-    let out = report::json(&rounds, &fixtures, args.rounds, loads)?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
-    } else {
-        report::print_table(&out, threads);
-    }
-    Ok(())
+    Ok((
+        report::json(&rounds, &fixtures, args.rounds, loads)?,
+        threads,
+    ))
 }
 
 /// Flies `episodes` weak-baseline episodes on `env`; physics steps per second. (Never

@@ -3,19 +3,24 @@
 
 use kestrel_config::ConfigKind;
 use kestrel_config::file::{load, peek_kind};
-use kestrel_optim::LocalEvaluator;
 use kestrel_tasks::{GaitTask, HoverTask, Task};
 
 use crate::cli::EvalArgs;
-use crate::commands::{build_task, thread_pool};
+use crate::commands::backend::{Evaluators, LocalEvaluators};
+use crate::commands::build_task;
 use crate::error::InputError;
 use crate::run_dir;
 
 /// Runs `kestrel eval`.
 pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
+    run_with(args, &LocalEvaluators)
+}
+
+/// [`run`] with the evaluators `evaluators` makes.
+pub fn run_with(args: &EvalArgs, evaluators: &impl Evaluators) -> anyhow::Result<()> {
     match peek_kind(&args.config)? {
-        ConfigKind::Hover => eval::<HoverTask>(args),
-        ConfigKind::Gait => eval::<GaitTask>(args),
+        ConfigKind::Hover => eval::<HoverTask>(args, evaluators),
+        ConfigKind::Gait => eval::<GaitTask>(args, evaluators),
         other => Err(InputError::new(format!(
             "{}: key `task` is \"{}\": kestrel eval scores hover and gait parameters",
             args.config.display(),
@@ -25,15 +30,15 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<()> {
     }
 }
 
-fn eval<T: Task>(args: &EvalArgs) -> anyhow::Result<()> {
+fn eval<T: Task>(args: &EvalArgs, evaluators: &impl Evaluators) -> anyhow::Result<()> {
     let (config, source) = load::<T::Config>(&args.config, &args.overrides)?;
     let task: T = build_task(config, &source)?;
     let params = run_dir::read_params(&args.params, T::NAME, task.param_names())?;
     let episodes = args
         .episodes
         .map_or(task.held_out_episodes(), |n| n as usize);
-    let evaluator = LocalEvaluator::from_pool(thread_pool(args.threads)?);
-    let report = task.score_report(&evaluator, &params, episodes);
+    let evaluator = evaluators.for_task(&task, args.threads)?;
+    let report = task.score_report(evaluator.as_ref(), &params, episodes);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

@@ -11,13 +11,14 @@ use std::time::Instant;
 
 use kestrel_config::ConfigKind;
 use kestrel_config::file::{load, peek_kind};
+use kestrel_optim::Evaluator;
 use kestrel_optim::study::{StudyReport, StudyRow, run_study_with_progress};
-use kestrel_optim::{Evaluator, LocalEvaluator};
 use kestrel_tasks::{HoverTask, NamedParams, Task};
 use serde_json::json;
 
 use crate::cli::GradientArgs;
-use crate::commands::{build_task, thread_pool};
+use crate::commands::backend::{Evaluators, LocalEvaluators, workers};
+use crate::commands::build_task;
 use crate::error::InputError;
 use crate::run_dir;
 use config::GradientRunConfig;
@@ -29,6 +30,11 @@ pub const STUDY_SVG: &str = "study.svg";
 
 /// Runs `kestrel gradient`.
 pub fn run(args: &GradientArgs) -> anyhow::Result<()> {
+    run_with(args, &LocalEvaluators)
+}
+
+/// [`run`] with the evaluator `evaluators` makes.
+pub fn run_with(args: &GradientArgs, evaluators: &impl Evaluators) -> anyhow::Result<()> {
     let started = Instant::now();
     let kind = peek_kind(&args.config)?;
     if kind != ConfigKind::Gradient {
@@ -44,13 +50,14 @@ pub fn run(args: &GradientArgs) -> anyhow::Result<()> {
     let (config, source) = load::<GradientRunConfig>(&args.config, &args.overrides)?;
     let task: HoverTask = build_task(config.as_hover(), &source)?;
     let dir = out_dir(args)?;
-    let evaluator = LocalEvaluator::from_pool(thread_pool(args.threads)?);
+    let evaluator = evaluators.for_task(&task, args.threads)?;
+    let evaluator = evaluator.as_ref();
     if !args.quiet {
-        eprintln!("{}", banner(&config, &task, &evaluator, &dir));
+        eprintln!("{}", banner(&config, &task, evaluator, &dir));
     }
     let quiet = args.quiet;
     let report = run_study_with_progress(
-        &evaluator,
+        evaluator,
         task.objective(),
         task.space(),
         task.initial(),
@@ -63,7 +70,7 @@ pub fn run(args: &GradientArgs) -> anyhow::Result<()> {
     )
     .map_err(|e| InputError::new(format!("{}: {e}", args.config.display())))?;
     let seconds = started.elapsed().as_secs_f64();
-    write_study(&dir, &config, &task, &evaluator, &report, seconds)?;
+    write_study(&dir, &config, &task, evaluator, &report, seconds)?;
     if args.json {
         let out = json!({
             "reference": report.reference,
@@ -109,7 +116,7 @@ fn banner(
     format!(
         "kestrel gradient: {} estimators x {} seedings, N {}..{} in {} budgets, {} \
          repetitions; reference: central, fixed, {} episodes, eps {}; {} rollouts on {} \
-         threads -> {}",
+         -> {}",
         study.estimators.len(),
         study.seedings.len(),
         study.min_rollouts,
@@ -119,7 +126,7 @@ fn banner(
         study.reference_episodes,
         study.reference_eps,
         study.planned_rollouts(task.space().dim()),
-        evaluator.threads(),
+        workers(evaluator),
         dir.display()
     )
 }
@@ -155,6 +162,8 @@ fn write_study(
         "task": "gradient",
         "theta": NamedParams { names: task.param_names(), values: task.initial() },
         "threads": evaluator.threads(),
+        "ranks": evaluator.ranks(),
+        "threads_per_rank": evaluator.threads(),
         "planned_rollouts": config.gradient.planned_rollouts(task.space().dim()),
         "wall_seconds": seconds,
         "claims": report::claims(report),

@@ -1,6 +1,9 @@
 //! One module per command; each turns validated arguments into a result.
 
+pub mod backend;
 pub mod bench;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 pub mod eval;
 pub mod gait;
 pub mod gradient;
@@ -14,7 +17,34 @@ use std::sync::Arc;
 use kestrel_config::ConfigSource;
 use kestrel_tasks::{Task, TaskError};
 
+use crate::cli::Command;
 use crate::error::InputError;
+use backend::Backend;
+
+/// Runs `command` where `backend` says: this process, or its part of an MPI job.
+pub fn run(command: &Command, backend: &Backend) -> anyhow::Result<()> {
+    match backend {
+        Backend::Local => run_local(command),
+        #[cfg(feature = "mpi")]
+        Backend::Mpi(mpi) if mpi.is_root() => distributed::run_root(command, mpi),
+        #[cfg(feature = "mpi")]
+        Backend::Mpi(mpi) => distributed::run_worker(command, mpi),
+    }
+}
+
+/// Runs `command` in this process alone.
+pub fn run_local(command: &Command) -> anyhow::Result<()> {
+    match command {
+        Command::Hover(args) => hover::run(args),
+        Command::Gait(args) => gait::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Gradient(args) => gradient::run(args),
+        Command::Inspect(args) => inspect::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Replay(args) => replay::run(&args.run_dir, args.out.as_deref())
+            .map(|page| println!("{}", page.display())),
+    }
+}
 
 /// A rayon pool of `threads` workers (all cores when `None`).
 pub fn thread_pool(threads: Option<u16>) -> anyhow::Result<Arc<rayon::ThreadPool>> {

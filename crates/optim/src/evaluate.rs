@@ -105,6 +105,12 @@ pub trait Evaluator: Sync {
     /// Worker threads this process runs rollouts on.
     fn threads(&self) -> usize;
 
+    /// Processes the batches are spread over (MPI ranks, Ray workers), each with
+    /// [`threads`](Self::threads) threads: 1 for an evaluator of one process.
+    fn ranks(&self) -> usize {
+        1
+    }
+
     /// Run `jobs` of `objective`; `points` is row-major, `objective.dim()` values per point.
     /// Results are in job order.
     fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout>;

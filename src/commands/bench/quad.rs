@@ -64,7 +64,7 @@ pub fn steps_per_s(
 }
 
 /// The shipped gait config, built in so that the benchmark runs from any directory.
-const GAIT_CONFIG: &str = include_str!("../../../configs/gait.toml");
+pub(super) const GAIT_CONFIG: &str = include_str!("../../../configs/gait.toml");
 
 /// The speed the time-to-gait figure waits for, m/s.
 pub const TARGET_SPEED_M_S: f64 = 0.43;

@@ -74,6 +74,9 @@ struct Summary<'a, E> {
     seeding: &'static str,
     seed: u64,
     threads: usize,
+    /// Processes the batches ran on (MPI ranks; 1 without mpirun).
+    ranks: usize,
+    threads_per_rank: usize,
     iterations: usize,
     rollouts: u64,
     failed_rollouts: u64,
@@ -181,6 +184,8 @@ pub(super) fn write<T: CliTask>(
         seeding: config.seeding.name(),
         seed: config.seed,
         threads: evaluator.threads(),
+        ranks: evaluator.ranks(),
+        threads_per_rank: evaluator.threads(),
         iterations: history.len(),
         rollouts: counts.rollouts,
         failed_rollouts: failed(&counts),

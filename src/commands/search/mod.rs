@@ -17,6 +17,7 @@ use kestrel_optim::{Control, Evaluator, Finish, IterationRecord, LocalEvaluator,
 use kestrel_tasks::Task;
 
 use crate::cli::SearchArgs;
+use crate::commands::backend::workers;
 use crate::commands::thread_pool;
 use crate::error::{InputError, Interrupted, Signal};
 use crate::interrupt::Interrupt;
@@ -67,7 +68,7 @@ pub fn run_with<T: CliTask>(
     let evaluator = evaluator_for(&run.task)?;
     let evaluator = evaluator.as_ref();
     if !args.quiet {
-        eprintln!("{}", run.banner(T::NAME, evaluator.threads()));
+        eprintln!("{}", run.banner(T::NAME, &workers(evaluator)));
     }
     let seconds_before = run.recorder.checkpoint().seconds();
     let finish = search(&mut run, evaluator, &interrupt, args.quiet)?;

@@ -30,14 +30,14 @@ pub(super) struct Prepared<T: Task> {
 
 impl<T: Task> Prepared<T> {
     /// The line announcing the run.
-    pub fn banner(&self, name: &str, threads: usize) -> String {
+    pub fn banner(&self, name: &str, workers: &str) -> String {
         let config = self.task.search_config();
         let resumed = match self.recorder.checkpoint().resumed_at.last() {
             Some(i) => format!(", resumed at iteration {i}"),
             None => String::new(),
         };
         format!(
-            "kestrel {name}: {} search, {} seeding, {} iterations{resumed}, {threads} threads -> {}",
+            "kestrel {name}: {} search, {} seeding, {} iterations{resumed}, {workers} -> {}",
             config.method.name(),
             config.seeding.name(),
             config.iterations,
