@@ -57,6 +57,11 @@ pub enum Signal {
     Interrupt,
     /// SIGTERM: `kill PID`, a job scheduler's time limit, a container stopping.
     Terminate,
+    /// SIGUSR1: what `mpirun` forwards to its ranks without killing them (README, "On a
+    /// cluster"), so a distributed run can be stopped with its checkpoint.
+    User1,
+    /// SIGUSR2: as SIGUSR1.
+    User2,
 }
 
 impl Signal {
@@ -65,6 +70,8 @@ impl Signal {
         match self {
             Signal::Interrupt => "SIGINT",
             Signal::Terminate => "SIGTERM",
+            Signal::User1 => "SIGUSR1",
+            Signal::User2 => "SIGUSR2",
         }
     }
 
@@ -74,11 +81,14 @@ impl Signal {
         match self {
             Signal::Interrupt => exit::SIGINT,
             Signal::Terminate => exit::SIGTERM,
+            Signal::User1 => exit::SIGUSR1,
+            Signal::User2 => exit::SIGUSR2,
         }
     }
 }
 
-/// A search stopped by a signal after writing its checkpoint. Exit code 130 or 143.
+/// A search stopped by a signal after writing its checkpoint. Exit code 130, 143, 138 or
+/// 140.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Interrupted {
     /// What stopped it.
@@ -123,6 +133,10 @@ pub mod exit {
     pub const SIGINT: u8 = 130;
     /// Stopped by SIGTERM after writing a checkpoint: 128 + 15.
     pub const SIGTERM: u8 = 143;
+    /// Stopped by SIGUSR1 after writing a checkpoint: 128 + 10.
+    pub const SIGUSR1: u8 = 138;
+    /// Stopped by SIGUSR2 after writing a checkpoint: 128 + 12.
+    pub const SIGUSR2: u8 = 140;
 }
 
 /// The exit code for an error a command returned.

@@ -1,4 +1,5 @@
-//! Graceful stopping on SIGINT and SIGTERM.
+//! Graceful stopping on SIGINT and SIGTERM, and on SIGUSR1 and SIGUSR2: the signals
+//! `mpirun` forwards to its ranks without killing them.
 //!
 //! The first signal only raises a flag: the search finishes the iteration in flight, writes
 //! its checkpoint and returns [`Interrupted`](crate::error::Interrupted). A second signal
@@ -13,11 +14,11 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::consts::{SIGINT, SIGTERM, SIGUSR1, SIGUSR2};
 
 use crate::error::Signal;
 
-/// Watches for SIGINT and SIGTERM (see the module docs).
+/// Watches for SIGINT, SIGTERM, SIGUSR1 and SIGUSR2 (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Interrupt {
     received: Arc<AtomicUsize>,
@@ -26,6 +27,14 @@ pub struct Interrupt {
 }
 
 static INSTALLED: Mutex<Option<Interrupt>> = Mutex::new(None);
+
+/// The signals that stop a run cleanly.
+const WATCHED: [(i32, Signal); 4] = [
+    (SIGINT, Signal::Interrupt),
+    (SIGTERM, Signal::Terminate),
+    (SIGUSR1, Signal::User1),
+    (SIGUSR2, Signal::User2),
+];
 
 impl Interrupt {
     /// Installs the handlers (once per process; later calls return the same watcher, with
@@ -39,7 +48,7 @@ impl Interrupt {
         }
         let received = Arc::new(AtomicUsize::new(0));
         let armed = Arc::new(AtomicBool::new(false));
-        for (signal, kind) in [(SIGINT, Signal::Interrupt), (SIGTERM, Signal::Terminate)] {
+        for (signal, kind) in WATCHED {
             // Order matters: the shutdown action must run before the one that arms it, so
             // that the first signal only arms and the second one exits.
             signal_hook::flag::register_conditional_shutdown(
@@ -51,17 +60,18 @@ impl Interrupt {
             signal_hook::flag::register(signal, Arc::clone(&armed))?;
         }
         let watcher = Self { received, armed };
+        // (Workers of an MPI job ignore SIGUSR1 and SIGUSR2: see `ignore_forwarded`.)
         *installed = Some(watcher.clone());
         Ok(watcher)
     }
 
     /// The signal received so far, if any (the last one when several arrived).
     pub fn requested(&self) -> Option<Signal> {
-        match self.received.load(Ordering::SeqCst) {
-            0 => None,
-            s if s == SIGTERM as usize => Some(Signal::Terminate),
-            _ => Some(Signal::Interrupt),
-        }
+        let received = self.received.load(Ordering::SeqCst);
+        WATCHED
+            .iter()
+            .find(|(signal, _)| *signal as usize == received)
+            .map(|&(_, kind)| kind)
     }
 }
 
@@ -101,4 +111,13 @@ impl Interrupt {
             work()
         })
     }
+}
+
+/// An MPI worker: ignores the SIGUSR1 and SIGUSR2 that `mpirun` forwards to every rank, so
+/// that rank 0 alone acts on them (checkpoint and stop, which then stops the workers).
+pub fn ignore_forwarded() -> std::io::Result<()> {
+    for signal in [SIGUSR1, SIGUSR2] {
+        signal_hook::flag::register(signal, Arc::new(AtomicBool::new(false)))?;
+    }
+    Ok(())
 }

@@ -8,6 +8,8 @@
 
 mod cpu;
 #[cfg(feature = "mpi")]
+mod model;
+#[cfg(feature = "mpi")]
 mod mpi;
 pub mod quad;
 mod report;

@@ -35,6 +35,8 @@ pub fn run_root(command: &Command, mpi: &Mpi) -> anyhow::Result<()> {
 
 /// Any other rank: serves rank 0's command.
 pub fn run_worker(command: &Command, mpi: &Mpi) -> anyhow::Result<()> {
+    crate::interrupt::ignore_forwarded()
+        .map_err(|e| anyhow::anyhow!("cannot install the SIGUSR1/SIGUSR2 handlers: {e}"))?;
     match command {
         Command::Hover(args) => serve_task::<HoverTask>(mpi, args.threads),
         Command::Gait(args) => serve_task::<GaitTask>(mpi, args.threads),

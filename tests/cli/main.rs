@@ -11,5 +11,7 @@ mod hover;
 mod hover_estimators;
 mod hover_wind;
 mod inspect;
+#[cfg(feature = "mpi")]
+mod mpi;
 mod reliability;
 mod replay;

@@ -138,11 +138,13 @@ impl MpiEvaluator {
             block_seconds,
             bytes_sent: bytes.len() as u64 * (self.ranks as u64 - 1),
             bytes_received: received,
+            steps: Vec::new(),
         };
         (bodies, times)
     }
 
-    fn finish(&self, times: BatchTimes) {
+    fn finish(&self, mut times: BatchTimes, steps: Vec<u64>) {
+        times.steps = steps;
         let end = Instant::now();
         self.stats
             .lock()
@@ -184,7 +186,7 @@ impl Evaluator for MpiEvaluator {
                 "kestrel-mpi: a rank sent more rollouts than its block"
             );
         }
-        self.finish(times);
+        self.finish(times, out.iter().map(|r| r.steps).collect());
         out
     }
 
@@ -219,6 +221,6 @@ impl Evaluator for MpiEvaluator {
                 "kestrel-mpi: a rank sent more rollouts than its block"
             );
         }
-        self.finish(times);
+        self.finish(times, out.iter().map(|r| r.steps() as u64).collect());
     }
 }

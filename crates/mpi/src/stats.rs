@@ -15,6 +15,8 @@ pub(crate) struct BatchTimes {
     pub block_seconds: Vec<f64>,
     pub bytes_sent: u64,
     pub bytes_received: u64,
+    /// Control steps of each rollout, in job order: how long each took, near enough.
+    pub steps: Vec<u64>,
 }
 
 /// Totals over the batches an [`MpiEvaluator`](crate::MpiEvaluator) ran.
@@ -35,6 +37,9 @@ pub struct MpiStats {
     pub slowest_block_s: f64,
     /// Each rank's seconds of rollouts, by rank.
     pub rank_block_s: Vec<f64>,
+    /// Each batch's rollouts' control steps, in job order: the distribution of rollout
+    /// lengths a scaling model divides into blocks.
+    pub batch_steps: Vec<Vec<u64>>,
 }
 
 impl MpiStats {
@@ -55,6 +60,13 @@ impl MpiStats {
         for (total, s) in self.rank_block_s.iter_mut().zip(&batch.block_seconds) {
             *total += s;
         }
+        self.batch_steps.push(batch.steps.clone());
+    }
+
+    /// Seconds of rollouts per control step, over every rank's blocks.
+    pub fn seconds_per_step(&self) -> f64 {
+        let steps: u64 = self.batch_steps.iter().flatten().sum();
+        self.rank_block_s.iter().sum::<f64>() / steps.max(1) as f64
     }
 
     /// Seconds of the batches not spent on the slowest block's rollouts: broadcasting,

@@ -12,6 +12,7 @@ use kestrel_sim::quadruped::QuadrupedRobot;
 use kestrel_tasks::{GaitConfig, GaitTask, HoverConfig, HoverTask, Task};
 use serde_json::{Value, json};
 
+use super::model::{self, Measured};
 use super::quad::GAIT_CONFIG;
 use super::report::median;
 use crate::cli::BenchArgs;
@@ -91,8 +92,12 @@ pub fn measure(args: &BenchArgs, session: &Session<'_>) -> anyhow::Result<Value>
     let alone = LocalEvaluator::new(ranks * threads)?;
     let spread = session.evaluator(LocalEvaluator::new(threads)?, &tasks.objectives());
     let rounds = usize::from(args.rounds);
+    warm(&tasks, &alone, &spread);
     let hover = compare(&tasks.hover, &alone, &spread, rounds)?;
-    let gait = compare(&tasks.gait, &alone, &spread, rounds)?;
+    let (gait, scaled) = {
+        let rows = iterations(&tasks.gait, &alone, &spread, rounds)?;
+        (summarise(&rows, ranks), scaled_gait(&rows, ranks))
+    };
     Ok(json!({
         "ranks": ranks,
         "threads_per_rank": threads,
@@ -103,6 +108,7 @@ pub fn measure(args: &BenchArgs, session: &Session<'_>) -> anyhow::Result<Value>
         },
         "hover": hover,
         "gait": gait,
+        "gait_64x8": scaled,
         "notes": NOTES,
     }))
 }
@@ -115,16 +121,48 @@ requests rank 0 broadcast, times the other ranks; bytes_received: the results ra
 root_only_ms: rank 0 working alone between batches (estimator, step, bookkeeping) while the \
 other ranks wait. mpi_ms: the batches' wall time less each batch's slowest block of rollouts \
 (broadcast, gather, decoding and the wait for the slowest rank beyond its rollouts). \
-rank_block_ms: each rank's rollout time. Both searches are checked to stay bit-identical.";
+rank_block_ms: each rank's rollout time. Both searches are checked to stay bit-identical. \
+rollout_steps: the distribution of the iterations' rollout lengths (control steps). \
+predicted_efficiency: the scaling model (src/commands/bench/model.rs) at 16, 64 and 512 \
+single-threaded ranks, from the median round's root-only time, message cost per batch, \
+seconds per step and rollout lengths; gait_64x8: the same for a gait search of 64 policies \
+x 8 scenarios, its batch the measured gait batch's rollout lengths tiled to 512.";
 
-/// Iterations of `task`'s search on rank 0 alone and over every rank, alternating, one of
-/// each per round.
+/// Builds every thread's pooled worlds on both evaluators before anything is timed: the
+/// first batch on a fresh pool would charge its world building to whichever ran first.
+fn warm(tasks: &Tasks, alone: &LocalEvaluator, spread: &MpiEvaluator) {
+    let seeds: Vec<u64> = (0..2 * alone.threads() as u64).collect();
+    for evaluator in [alone as &dyn Evaluator, spread] {
+        evaluator.evaluate(tasks.hover.objective(), tasks.hover.initial(), &seeds);
+        evaluator.evaluate(tasks.gait.objective(), tasks.gait.initial(), &seeds);
+    }
+}
+
+/// [`iterations`], summarised.
 fn compare<T: Task>(
     task: &T,
     alone: &LocalEvaluator,
     spread: &MpiEvaluator,
     rounds: usize,
 ) -> anyhow::Result<Value> {
+    Ok(summarise(
+        &iterations(task, alone, spread, rounds)?,
+        spread.ranks(),
+    ))
+}
+
+/// One round: the iteration's seconds on rank 0 alone, over every rank, and what the
+/// distributed one measured.
+type Row = (f64, f64, MpiStats);
+
+/// Iterations of `task`'s search on rank 0 alone and over every rank, alternating, one of
+/// each per round.
+fn iterations<T: Task>(
+    task: &T,
+    alone: &LocalEvaluator,
+    spread: &MpiEvaluator,
+    rounds: usize,
+) -> anyhow::Result<Vec<Row>> {
     let new_search = || {
         Search::new(
             task.search_config().clone(),
@@ -152,13 +190,41 @@ fn compare<T: Task>(
         );
         rows.push((alone_s, spread_s, spread.stats()));
     }
-    Ok(summarise(&rows, spread.ranks()))
+    Ok(rows)
 }
 
-fn summarise(rows: &[(f64, f64, MpiStats)], ranks: usize) -> Value {
-    let med =
-        |f: &dyn Fn(&(f64, f64, MpiStats)) -> f64| median(&rows.iter().map(f).collect::<Vec<_>>());
-    let ms = |s: f64| (s * 1e4).round() / 10.0;
+/// The round whose distributed iteration took the median time: what the model is fed.
+fn median_round(rows: &[Row]) -> &Row {
+    let mut order: Vec<&Row> = rows.iter().collect();
+    order.sort_by(|a, b| a.1.total_cmp(&b.1));
+    order[order.len() / 2]
+}
+
+/// The scaling model's input from one round.
+fn measured<'a>(row: &'a Row, ranks: usize, batches: &'a [Vec<u64>]) -> Measured<'a> {
+    let stats = &row.2;
+    Measured {
+        root_only_s: stats.root_only_s,
+        mpi_s_per_batch: stats.mpi_s() / stats.batches.max(1) as f64,
+        ranks,
+        seconds_per_step: stats.seconds_per_step(),
+        batches,
+    }
+}
+
+/// The model for a gait search of 64 policies x 8 scenarios.
+fn scaled_gait(rows: &[Row], ranks: usize) -> Value {
+    let row = median_round(rows);
+    let batch = [model::tiled(&row.2.batch_steps, 64 * 8)];
+    json!({ "predicted_efficiency": measured(row, ranks, &batch).predictions() })
+}
+
+fn summarise(rows: &[Row], ranks: usize) -> Value {
+    let middle = median_round(rows);
+    let model = measured(middle, ranks, &middle.2.batch_steps);
+    let med = |f: &dyn Fn(&Row) -> f64| median(&rows.iter().map(f).collect::<Vec<_>>());
+    // Milliseconds to the microsecond: root-only time is a few microseconds per iteration.
+    let ms = |s: f64| (s * 1e6).round() / 1e3;
     let per_rank: Vec<f64> = (0..ranks)
         .map(|r| ms(med(&|row| row.2.rank_block_s[r])))
         .collect();
@@ -173,6 +239,8 @@ fn summarise(rows: &[(f64, f64, MpiStats)], ranks: usize) -> Value {
         "root_only_ms_per_iteration": ms(med(&|r| r.2.root_only_s)),
         "mpi_ms_per_iteration": ms(med(&|r| r.2.mpi_s())),
         "rank_block_ms_per_iteration": per_rank,
+        "rollout_steps": model::distribution(&middle.2.batch_steps),
+        "predicted_efficiency": model.predictions(),
         "per_round": rows.iter().map(|(a, s, st)| json!({
             "one_rank_ms": ms(*a),
             "ms": ms(*s),

@@ -59,8 +59,9 @@ pub fn run_with<T: CliTask>(
     }
     let started = Instant::now();
     // Install first: from here on a signal stops the run cleanly instead of killing it.
-    let interrupt = Interrupt::install()
-        .map_err(|e| anyhow::anyhow!("cannot install the SIGINT/SIGTERM handlers: {e}"))?;
+    let interrupt = Interrupt::install().map_err(|e| {
+        anyhow::anyhow!("cannot install the SIGINT/SIGTERM/SIGUSR1/SIGUSR2 handlers: {e}")
+    })?;
     let mut run = match &args.resume {
         Some(dir) => start::resume::<T>(dir, args)?,
         None => start::start::<T>(args)?,
