@@ -394,3 +394,40 @@ fn the_gradient_study_and_eval_are_distributed_and_identical() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn bench_under_mpirun_adds_the_mpi_object() {
+    let o = mpirun(2)
+        .args(["bench", "--json", "--rounds", "1", "--threads", "1"])
+        .output()
+        .unwrap();
+    let o = succeeded(o, "bench");
+    let out: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    let mpi = &out["mpi"];
+    assert_eq!(
+        (mpi["ranks"].as_u64(), mpi["threads_per_rank"].as_u64()),
+        (Some(2), Some(1))
+    );
+    for task in ["hover", "gait"] {
+        let t = &mpi[task];
+        let efficiency = mpi["parallel_efficiency"][task].as_f64().unwrap();
+        assert!(efficiency > 0.0 && efficiency == t["parallel_efficiency"].as_f64().unwrap());
+        for key in ["bytes_sent_per_iteration", "bytes_received_per_iteration"] {
+            assert!(t[key].as_f64().unwrap() > 0.0, "{task} {key}: {t}");
+        }
+        for key in ["root_only_ms_per_iteration", "mpi_ms_per_iteration"] {
+            assert!(t[key].as_f64().unwrap() >= 0.0, "{task} {key}: {t}");
+        }
+        let predicted = |cores: &str| t["predicted_efficiency"][cores].as_f64().unwrap();
+        assert!(
+            predicted("16") <= 1.0 && predicted("16") >= predicted("512"),
+            "{t}"
+        );
+    }
+    assert!(
+        mpi["gait_64x8"]["predicted_efficiency"]["64"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+}

@@ -44,6 +44,9 @@ fn wait_idle<'a, D: ?Sized, S: Scope<'a>>(mut request: Request<'a, D, S>) {
 /// Rank 0: sends `bytes` to every rank.
 pub fn broadcast(bytes: &mut [u8]) {
     let world = world();
+    if world.size() == 1 {
+        return;
+    }
     let root = world.process_at_rank(ROOT);
     let mut len = bytes.len() as u64;
     scope(|s| wait_idle(root.immediate_broadcast_into(s, &mut len)));
@@ -66,6 +69,10 @@ pub fn gather(mine: &[u8]) -> Vec<Vec<u8>> {
     let world = world();
     let root = world.process_at_rank(ROOT);
     let ranks = world.size() as usize;
+    if ranks == 1 {
+        // Alone: nothing to gather (and Open MPI refuses a gather of no bytes at all).
+        return vec![mine.to_vec()];
+    }
     let mut lens = vec![0u64; ranks];
     let my_len = mine.len() as u64;
     scope(|s| wait_idle(root.immediate_gather_into_root(s, &my_len, &mut lens[..])));
@@ -79,7 +86,13 @@ pub fn gather(mine: &[u8]) -> Vec<Vec<u8>> {
         displs.push(count(total));
         total += n;
     }
-    let mut all = vec![0u8; usize::try_from(total).expect("results fit in memory")];
+    // At least one byte: a gather into an empty buffer passes MPI a dangling pointer.
+    let mut all = vec![
+        0u8;
+        usize::try_from(total)
+            .expect("results fit in memory")
+            .max(1)
+    ];
     {
         let mut parts = PartitionMut::new(&mut all[..], &counts[..], &displs[..]);
         scope(|s| wait_idle(root.immediate_gather_varcount_into_root(s, mine, &mut parts)));
