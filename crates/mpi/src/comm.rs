@@ -18,9 +18,14 @@ use mpi::traits::*;
 /// The rank that owns the search.
 pub const ROOT: i32 = 0;
 
-/// The pause between two tests of a pending collective: short against a batch of
-/// rollouts (tens of milliseconds and up), long enough to leave the core to others.
-const POLL: Duration = Duration::from_micros(100);
+/// The first pause between two tests of a pending collective; each pause doubles up to
+/// [`LONGEST_POLL`]. A message that arrives soon is noticed soon; a worker waiting through
+/// rank 0's own work (or a whole benchmark of rank 0 alone) wakes 1000 times a second,
+/// about 1% of a core, instead of spinning one.
+const FIRST_POLL: Duration = Duration::from_micros(20);
+
+/// The longest pause: short against a batch of rollouts (tens of milliseconds and up).
+const LONGEST_POLL: Duration = Duration::from_millis(1);
 
 /// The world communicator: created on use, because MPI handles may not cross threads and
 /// an evaluator must be `Sync`.
@@ -30,12 +35,14 @@ pub fn world() -> SimpleCommunicator {
 
 /// Completes `request`, sleeping between tests instead of spinning.
 fn wait_idle<'a, D: ?Sized, S: Scope<'a>>(mut request: Request<'a, D, S>) {
+    let mut pause = FIRST_POLL;
     loop {
         match request.test() {
             Ok(_) => return,
             Err(pending) => {
                 request = pending;
-                std::thread::sleep(POLL);
+                std::thread::sleep(pause);
+                pause = (pause * 2).min(LONGEST_POLL);
             }
         }
     }

@@ -69,15 +69,10 @@ fn slowest_block(steps: &[u64], p: usize) -> u64 {
         .unwrap_or(0)
 }
 
-/// `measured`'s largest batch tiled, in job order, to `jobs` rollouts: a scaled-up search
-/// (more policies, more scenarios) with the measured distribution of rollout lengths.
-pub fn tiled(batches: &[Vec<u64>], jobs: usize) -> Vec<u64> {
-    let largest = batches
-        .iter()
-        .max_by_key(|b| b.len())
-        .cloned()
-        .unwrap_or_default();
-    largest.iter().copied().cycle().take(jobs).collect()
+/// A measured batch's rollout lengths repeated, in job order, to `jobs` rollouts: a
+/// scaled-up batch (more policies, more scenarios) with the measured distribution.
+pub fn tiled(batch: &[u64], jobs: usize) -> Vec<u64> {
+    batch.iter().copied().cycle().take(jobs).collect()
 }
 
 /// The distribution of rollout lengths, in control steps.

@@ -96,7 +96,8 @@ pub fn measure(args: &BenchArgs, session: &Session<'_>) -> anyhow::Result<Value>
     let hover = compare(&tasks.hover, &alone, &spread, rounds)?;
     let (gait, scaled) = {
         let rows = iterations(&tasks.gait, &alone, &spread, rounds)?;
-        (summarise(&rows, ranks), scaled_gait(&rows, ranks))
+        let episodes = tasks.gait.search_config().episodes;
+        (summarise(&rows, ranks), scaled_gait(&rows, ranks, episodes))
     };
     Ok(json!({
         "ranks": ranks,
@@ -126,7 +127,8 @@ rollout_steps: the distribution of the iterations' rollout lengths (control step
 predicted_efficiency: the scaling model (src/commands/bench/model.rs) at 16, 64 and 512 \
 single-threaded ranks, from the median round's root-only time, message cost per batch, \
 seconds per step and rollout lengths; gait_64x8: the same for a gait search of 64 policies \
-x 8 scenarios, its batch the measured gait batch's rollout lengths tiled to 512.";
+x 8 scenarios: the measured gait batches' rollout lengths tiled, the policies' batch to 512 \
+rollouts, the others to 8 scenarios per point.";
 
 /// Builds every thread's pooled worlds on both evaluators before anything is timed: the
 /// first batch on a fresh pool would charge its world building to whichever ran first.
@@ -200,28 +202,43 @@ fn median_round(rows: &[Row]) -> &Row {
     order[order.len() / 2]
 }
 
-/// The scaling model's input from one round.
-fn measured<'a>(row: &'a Row, ranks: usize, batches: &'a [Vec<u64>]) -> Measured<'a> {
-    let stats = &row.2;
+/// The scaling model's input: the median round's rollout lengths, and the medians over the
+/// rounds of the root-only time, the message cost per batch and the seconds per step.
+fn measured<'a>(rows: &[Row], ranks: usize, batches: &'a [Vec<u64>]) -> Measured<'a> {
+    let med =
+        |f: &dyn Fn(&MpiStats) -> f64| median(&rows.iter().map(|r| f(&r.2)).collect::<Vec<_>>());
     Measured {
-        root_only_s: stats.root_only_s,
-        mpi_s_per_batch: stats.mpi_s() / stats.batches.max(1) as f64,
+        root_only_s: med(&|s| s.root_only_s),
+        mpi_s_per_batch: med(&|s| s.mpi_s() / s.batches.max(1) as f64),
         ranks,
-        seconds_per_step: stats.seconds_per_step(),
+        seconds_per_step: med(&MpiStats::seconds_per_step),
         batches,
     }
 }
 
-/// The model for a gait search of 64 policies x 8 scenarios.
-fn scaled_gait(rows: &[Row], ranks: usize) -> Value {
-    let row = median_round(rows);
-    let batch = [model::tiled(&row.2.batch_steps, 64 * 8)];
-    json!({ "predicted_efficiency": measured(row, ranks, &batch).predictions() })
+/// The model for a gait search of 64 policies x 8 scenarios: the median round's batches
+/// with their scenarios scaled from the config's `episodes` to 8, the largest (the
+/// perturbed policies') tiled to 64 x 8 rollouts.
+fn scaled_gait(rows: &[Row], ranks: usize, episodes: usize) -> Value {
+    let steps = &median_round(rows).2.batch_steps;
+    let largest = steps.iter().map(Vec::len).max().unwrap_or(0);
+    let batches: Vec<Vec<u64>> = steps
+        .iter()
+        .map(|b| {
+            let jobs = if b.len() == largest {
+                64 * 8
+            } else {
+                b.len() * 8 / episodes.max(1)
+            };
+            model::tiled(b, jobs)
+        })
+        .collect();
+    json!({ "predicted_efficiency": measured(rows, ranks, &batches).predictions() })
 }
 
 fn summarise(rows: &[Row], ranks: usize) -> Value {
     let middle = median_round(rows);
-    let model = measured(middle, ranks, &middle.2.batch_steps);
+    let model = measured(rows, ranks, &middle.2.batch_steps);
     let med = |f: &dyn Fn(&Row) -> f64| median(&rows.iter().map(f).collect::<Vec<_>>());
     // Milliseconds to the microsecond: root-only time is a few microseconds per iteration.
     let ms = |s: f64| (s * 1e6).round() / 1e3;
