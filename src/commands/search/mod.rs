@@ -17,6 +17,7 @@ use kestrel_optim::{Control, Evaluator, Finish, IterationRecord, LocalEvaluator,
 use kestrel_tasks::Task;
 
 use crate::cli::SearchArgs;
+use crate::commands::backend::workers;
 use crate::commands::thread_pool;
 use crate::error::{InputError, Interrupted, Signal};
 use crate::interrupt::Interrupt;
@@ -58,8 +59,9 @@ pub fn run_with<T: CliTask>(
     }
     let started = Instant::now();
     // Install first: from here on a signal stops the run cleanly instead of killing it.
-    let interrupt = Interrupt::install()
-        .map_err(|e| anyhow::anyhow!("cannot install the SIGINT/SIGTERM handlers: {e}"))?;
+    let interrupt = Interrupt::install().map_err(|e| {
+        anyhow::anyhow!("cannot install the SIGINT/SIGTERM/SIGUSR1/SIGUSR2 handlers: {e}")
+    })?;
     let mut run = match &args.resume {
         Some(dir) => start::resume::<T>(dir, args)?,
         None => start::start::<T>(args)?,
@@ -67,7 +69,7 @@ pub fn run_with<T: CliTask>(
     let evaluator = evaluator_for(&run.task)?;
     let evaluator = evaluator.as_ref();
     if !args.quiet {
-        eprintln!("{}", run.banner(T::NAME, evaluator.threads()));
+        eprintln!("{}", run.banner(T::NAME, &workers(evaluator)));
     }
     let seconds_before = run.recorder.checkpoint().seconds();
     let finish = search(&mut run, evaluator, &interrupt, args.quiet)?;
