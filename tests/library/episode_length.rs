@@ -7,6 +7,7 @@
 //! scenario with the episode cut short and at 8 s; the claim is a Spearman rank correlation.
 
 use kestrel_optim::{Evaluator, Job, LocalEvaluator, Objective, ScenarioRng};
+use kestrel_tasks::gait::GaitObjectiveSection;
 use kestrel_tasks::{GaitConfig, GaitTask, Task};
 
 /// The fast gait of tests/library/quadruped_fidelity.rs (0.48 m/s held out).
@@ -18,7 +19,9 @@ const LEARNED: [f64; 12] = [
 fn task(episode_s: f32) -> GaitTask {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
     let mut config = GaitConfig::for_robot(urdf);
+    // The search's episodes are the ones compared (`objective()`), held-out ones alike.
     config.env.episode_s = episode_s;
+    config.objective.search_episode_s = episode_s;
     GaitTask::new(config).unwrap()
 }
 
@@ -88,6 +91,17 @@ fn spearman_of_identical_and_reversed_orders() {
     let a = [1.0, 2.0, 3.0, 4.0];
     assert_eq!(spearman(&a, &a), 1.0);
     assert_eq!(spearman(&a, &[4.0, 3.0, 2.0, 1.0]), -1.0);
+}
+
+#[test]
+fn the_shipped_search_episode_ranks_gaits_as_8_s_does() {
+    let shipped = GaitObjectiveSection::default().search_episode_s;
+    let rho = correlation_with_8_s(shipped, 60);
+    println!("episode {shipped} s: Spearman {rho:.3} against 8 s over 60 gaits");
+    assert!(
+        rho >= 0.95,
+        "{shipped} s episodes rank 60 gaits with Spearman {rho:.3}"
+    );
 }
 
 /// Prints the correlation for several episode lengths:

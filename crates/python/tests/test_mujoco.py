@@ -9,8 +9,11 @@ and 8 s at friction 0.7, 0.85 and 1.0:
 | default | 0.125-0.128 | 0.999-1.029            | 6.1-6.4%, 1.7%             | 0.997-1.000  |
 | learned | 0.474-0.518 | 0.906-0.967            | 45.1-45.6%, 42.4-42.6%     | 0.995-1.000  |
 
-The tolerances below leave a margin around those ranges; the speed bar for the learned gait
-is issue 15's (at least 85% of kestrel's speed).
+Those figures are from the gains of that time (kp 12, kd 0.1, one PGS sweep). With today's
+derived gains the default gait's 8 s walk at friction 0.85 is 0.81 of kestrel's speed in
+MuJoCo (README, "Gait"), the default config's seed-1 gait's 0.999; the 4 s walks below stay
+within the bars. The tolerances leave a margin around the ranges; the speed bar for the
+learned gait is issue 15's (at least 85% of kestrel's speed).
 """
 
 from __future__ import annotations
