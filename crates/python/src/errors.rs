@@ -25,7 +25,9 @@ pub fn runtime_error(e: impl Display) -> PyErr {
 pub fn command_error(e: &anyhow::Error) -> PyErr {
     match exit_code(e) {
         exit::INPUT => value_error(e),
-        exit::SIGINT | exit::SIGTERM | exit::SIGUSR1 | exit::SIGUSR2 => PyKeyboardInterrupt::new_err(e.to_string()),
+        exit::SIGINT | exit::SIGTERM | exit::SIGUSR1 | exit::SIGUSR2 => {
+            PyKeyboardInterrupt::new_err(e.to_string())
+        }
         _ => runtime_error(format!("{e:#}")),
     }
 }

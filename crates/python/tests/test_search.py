@@ -13,7 +13,7 @@ import pytest
 
 THREE = {"search.iterations": 3}
 #: What differs between two runs of the same config: time, and the thread count.
-UNTIMED = {"search_seconds", "wall_seconds", "threads"}
+UNTIMED = {"search_seconds", "wall_seconds", "threads", "threads_per_rank"}
 
 
 def untimed(summary: dict) -> dict:
