@@ -15,7 +15,7 @@ use rapier3d::math::{Pose, Real, Vector};
 use rapier3d::prelude::MassProperties;
 
 use super::config::{Gain, QuadrupedConfig};
-use crate::urdf::{Geometry, Legs, RobotModel, UrdfError};
+use crate::urdf::{Geometry, Leg, Legs, RobotModel, UrdfError};
 
 /// The servo of one leg joint, after URDF values and config overrides.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -386,28 +386,82 @@ pub(crate) fn build_sets(
             .map(|l| (l, pose[l]))
             .collect()
     };
-    let mut bodies = RigidBodySet::new();
-    let mut colliders = ColliderSet::new();
-    let mut multibodies = MultibodyJointSet::new();
+    let mut sets = RobotSets {
+        bodies: RigidBodySet::new(),
+        colliders: ColliderSet::new(),
+        multibodies: MultibodyJointSet::new(),
+        impulse_joints: ImpulseJointSet::new(),
+    };
+    let base = insert_base(model, &members(0), legs, &mut sets, warnings);
+    let mut joints = Vec::with_capacity(12);
+    let mut leg_bodies = Vec::with_capacity(12);
+    let mut shins = [base; 4];
+    let mut feet = Vec::with_capacity(4);
+    let mut foot_local = [Vector::ZERO; 4];
+    for (l, leg) in legs.legs.iter().enumerate() {
+        let chain = LegChainContext {
+            model,
+            pose: &pose,
+            servos,
+        };
+        let leg_members: [Vec<(usize, Pose)>; 3] = std::array::from_fn(|k| members(1 + 3 * l + k));
+        let (handles, bodies) = chain.insert(l, leg, &leg_members, base, &mut sets, warnings);
+        joints.extend(handles);
+        leg_bodies.extend(bodies);
+        shins[l] = bodies[2];
+        let foot = leg.chain.foot;
+        feet.push(
+            sets.colliders.insert_with_parent(
+                ColliderBuilder::ball(leg.foot_radius)
+                    .translation(foot)
+                    .density(0.0)
+                    .build(),
+                bodies[2],
+                &mut sets.bodies,
+            ),
+        );
+        foot_local[l] = foot;
+    }
+    set_joint_damping(&mut sets.multibodies, &joints, servos, config.armature);
+    let joints: [MultibodyJointHandle; 12] = joints.try_into().expect("12 leg joints");
+    let feet: [ColliderHandle; 4] = feet.try_into().expect("4 feet");
+    let mut all_bodies = [base; 13];
+    all_bodies[1..].copy_from_slice(&leg_bodies);
+    let handles = Handles {
+        base,
+        joints,
+        shins,
+        feet,
+        foot_local,
+        bodies: all_bodies,
+    };
+    (sets, handles)
+}
 
-    // Base.
-    let base_members = members(0);
-    let base_mass = mass_of(model, &base_members);
-    let base = bodies.insert(
+/// The base body with its collision shapes (those that could stand the robot on its belly
+/// left out, a slab spanning the hips standing in if none is left).
+fn insert_base(
+    model: &RobotModel,
+    base_members: &[(usize, Pose)],
+    legs: &Legs,
+    sets: &mut RobotSets,
+    warnings: &mut Vec<String>,
+) -> RigidBodyHandle {
+    let base = sets.bodies.insert(
         RigidBodyBuilder::dynamic()
-            .additional_mass_properties(base_mass)
+            .additional_mass_properties(mass_of(model, base_members))
             .can_sleep(false)
             .build(),
     );
-    let hips: Vec<Vector> = legs.legs.iter().map(|l| l.chain.hip()).collect();
     let up = legs.frame.up;
-    let lowest_hip = hips
+    let lowest_hip = legs
+        .legs
         .iter()
-        .map(|h| h.dot(up))
+        .map(|l| l.chain.hip().dot(up))
         .fold(Real::INFINITY, Real::min);
     let leg_len = legs.longest_leg();
     let mut base_shapes = 0;
-    for (l, p) in &base_members {
+    for (l, p) in base_members {
         for s in &model.links[*l].shapes {
             let (shape, extra) = crate::urdf::shared_shape(&s.geometry);
             let at = *p * s.pose;
@@ -427,74 +481,96 @@ pub(crate) fn build_sets(
                 ));
                 continue;
             }
-            colliders.insert_with_parent(
+            sets.colliders.insert_with_parent(
                 ColliderBuilder::new(shape)
                     .position(at * extra)
                     .density(0.0)
                     .build(),
                 base,
-                &mut bodies,
+                &mut sets.bodies,
             );
             base_shapes += 1;
         }
     }
     if base_shapes == 0 {
-        // Fall back on a slab spanning the hips, so a fallen robot still lands on something.
-        let f = legs.frame;
-        let centre = legs.hip_centre();
-        let half_len = hips
-            .iter()
-            .map(|h| (*h - centre).dot(f.forward).abs())
-            .fold(0.0, Real::max);
-        let half_wid = hips
-            .iter()
-            .map(|h| (*h - centre).dot(f.left).abs())
-            .fold(0.0, Real::max);
-        let g = Geometry::Box {
-            half_extents: Vector::new(half_len.max(0.02), half_wid.max(0.02), 0.02),
-        };
-        let (shape, _) = crate::urdf::shared_shape(&g);
-        let rot = rapier3d::math::Rotation::from_mat3(&rapier3d::math::Matrix::from_cols(
-            f.forward, f.left, f.up,
-        ));
-        colliders.insert_with_parent(
-            ColliderBuilder::new(shape)
-                .position(Pose::from_parts(centre, rot))
-                .density(0.0)
-                .build(),
-            base,
-            &mut bodies,
-        );
+        insert_hip_slab(legs, base, sets);
         warnings.push(
             "the base has no usable primitive collision shape; a box spanning the hips stands in"
                 .into(),
         );
     }
+    base
+}
 
-    let mut joints = Vec::with_capacity(12);
-    let mut leg_bodies = Vec::with_capacity(12);
-    let mut shins = [base; 4];
-    let mut feet = Vec::with_capacity(4);
-    let mut foot_local = [Vector::ZERO; 4];
-    for (l, leg) in legs.legs.iter().enumerate() {
+/// A slab spanning the hips on the base, so that a fallen robot still lands on something.
+fn insert_hip_slab(legs: &Legs, base: RigidBodyHandle, sets: &mut RobotSets) {
+    let f = legs.frame;
+    let centre = legs.hip_centre();
+    let hips: Vec<Vector> = legs.legs.iter().map(|l| l.chain.hip()).collect();
+    let half_len = hips
+        .iter()
+        .map(|h| (*h - centre).dot(f.forward).abs())
+        .fold(0.0, Real::max);
+    let half_wid = hips
+        .iter()
+        .map(|h| (*h - centre).dot(f.left).abs())
+        .fold(0.0, Real::max);
+    let g = Geometry::Box {
+        half_extents: Vector::new(half_len.max(0.02), half_wid.max(0.02), 0.02),
+    };
+    let (shape, _) = crate::urdf::shared_shape(&g);
+    let rot = rapier3d::math::Rotation::from_mat3(&rapier3d::math::Matrix::from_cols(
+        f.forward, f.left, f.up,
+    ));
+    sets.colliders.insert_with_parent(
+        ColliderBuilder::new(shape)
+            .position(Pose::from_parts(centre, rot))
+            .density(0.0)
+            .build(),
+        base,
+        &mut sets.bodies,
+    );
+}
+
+/// What inserting a leg's three bodies and joints reads.
+struct LegChainContext<'a> {
+    model: &'a RobotModel,
+    /// Each link's pose in its simulated group's frame.
+    pose: &'a [Pose],
+    servos: &'a [Servo; 12],
+}
+
+impl LegChainContext<'_> {
+    /// Leg `l`'s three bodies (the links of `members[k]` moving with joint k) on servo-driven
+    /// multibody hinges from `base`: their joint handles and bodies, hip first.
+    fn insert(
+        &self,
+        l: usize,
+        leg: &Leg,
+        members: &[Vec<(usize, Pose)>; 3],
+        base: RigidBodyHandle,
+        sets: &mut RobotSets,
+        warnings: &mut Vec<String>,
+    ) -> ([MultibodyJointHandle; 3], [RigidBodyHandle; 3]) {
         let mut parent = base;
         let mut parent_pose = Pose::IDENTITY;
+        let mut handles = Vec::with_capacity(3);
+        let mut bodies = [base; 3];
         for k in 0..3 {
-            let g = 1 + 3 * l + k;
-            let j = &model.joints[leg.joints[k]];
-            let frame1 = pose[j.parent] * j.origin;
+            let j = &self.model.joints[leg.joints[k]];
+            let frame1 = self.pose[j.parent] * j.origin;
             let world = parent_pose * frame1;
-            let mut mp = mass_of(model, &members(g));
+            let mut mp = mass_of(self.model, &members[k]);
             if mp.mass() <= 0.0 {
                 warnings.push(format!(
                     "link \"{}\" moves with joint \"{}\" but has no mass; given 1 g so the joint has inertia",
-                    model.links[j.child].name, j.name
+                    self.model.links[j.child].name, j.name
                 ));
-                let i =
-                    crate::urdf::inertial_from_shapes(&model.links[j.child].shapes, 0.001, 0.01);
+                let shapes = &self.model.links[j.child].shapes;
+                let i = crate::urdf::inertial_from_shapes(shapes, 0.001, 0.01);
                 mp = MassProperties::with_inertia_matrix(i.com, i.mass, i.inertia);
             }
-            let body = bodies.insert(
+            let body = sets.bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .pose(world)
                     .additional_mass_properties(mp)
@@ -503,7 +579,7 @@ pub(crate) fn build_sets(
             );
             let basis =
                 Pose::from_rotation(rapier3d::dynamics::GenericJoint::complete_ang_frame(j.axis));
-            let servo = servos[3 * l + k];
+            let servo = self.servos[3 * l + k];
             let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                 .local_frame1(frame1 * basis)
                 .local_frame2(basis)
@@ -513,30 +589,28 @@ pub(crate) fn build_sets(
                 .motor_max_force(JointAxis::AngX, servo.effort)
                 .contacts_enabled(false)
                 .build();
-            let handle = multibodies
+            let handle = sets
+                .multibodies
                 .insert(parent, body, joint, true)
                 .expect("a tree of fresh bodies always forms a multibody");
-            joints.push(handle);
-            leg_bodies.push(body);
+            handles.push(handle);
+            bodies[k] = body;
             parent = body;
             parent_pose = world;
         }
-        shins[l] = parent;
-        let foot = leg.chain.foot;
-        let collider = colliders.insert_with_parent(
-            ColliderBuilder::ball(leg.foot_radius)
-                .translation(foot)
-                .density(0.0)
-                .build(),
-            parent,
-            &mut bodies,
-        );
-        feet.push(collider);
-        foot_local[l] = foot;
+        (handles.try_into().expect("3 joints"), bodies)
     }
+}
 
-    // Damping: zero rapier's default 0.1 on every free angular dof (the floating base's
-    // included: a stabiliser the real robot does not have), then the servos' own.
+/// Zero rapier's default damping of 0.1 on every free angular dof (the floating base's
+/// included: a stabiliser the real robot does not have), then give each leg joint its
+/// servo's damping and the rotor `armature`.
+fn set_joint_damping(
+    multibodies: &mut MultibodyJointSet,
+    joints: &[MultibodyJointHandle],
+    servos: &[Servo; 12],
+    armature: Real,
+) {
     if let Some((mb, _)) = multibodies.get_mut(joints[0]) {
         mb.damping_mut().fill(0.0);
         mb.set_self_contacts_enabled(false);
@@ -546,28 +620,8 @@ pub(crate) fn build_sets(
             let dof = mb.link(link).map(|l| l.assembly_id());
             if let Some(dof) = dof {
                 mb.damping_mut()[dof] = servos[i].damping;
-                mb.armature_mut()[dof] = config.armature;
+                mb.armature_mut()[dof] = armature;
             }
         }
     }
-    let joints: [MultibodyJointHandle; 12] = joints.try_into().expect("12 leg joints");
-    let feet: [ColliderHandle; 4] = feet.try_into().expect("4 feet");
-    let mut all_bodies = [base; 13];
-    all_bodies[1..].copy_from_slice(&leg_bodies);
-    (
-        RobotSets {
-            bodies,
-            colliders,
-            multibodies,
-            impulse_joints: ImpulseJointSet::new(),
-        },
-        Handles {
-            base,
-            joints,
-            shins,
-            feet,
-            foot_local,
-            bodies: all_bodies,
-        },
-    )
 }
