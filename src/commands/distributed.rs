@@ -8,7 +8,7 @@
 
 use kestrel_config::ConfigFile;
 use kestrel_mpi::{Mpi, RankFailure, Session};
-use kestrel_optim::{Evaluator, LocalEvaluator};
+use kestrel_optim::{Evaluator, LocalEvaluator, Objective};
 use kestrel_tasks::{GaitTask, HoverTask, Task};
 use serde::{Deserialize, Serialize};
 
@@ -136,17 +136,28 @@ pub fn serve_task<T: Task>(mpi: &Mpi, threads: Option<u16>) -> anyhow::Result<()
     let Some(setup) = kestrel_mpi::receive_setup(mpi) else {
         return Ok(());
     };
-    match build::<T>(&setup, threads) {
-        Ok((task, local)) => {
+    serve_built(mpi, build::<T>(&setup, threads), T::objectives);
+    Ok(())
+}
+
+/// A worker after rank 0's setup: tells rank 0 whether it could build what `built` holds;
+/// if so, serves the objectives `objectives` takes from it on its pool until rank 0 ends the
+/// command, and if not, waits for that end.
+pub fn serve_built<S>(
+    mpi: &Mpi,
+    built: anyhow::Result<(S, LocalEvaluator)>,
+    objectives: impl for<'s> Fn(&'s S) -> Vec<&'s dyn Objective>,
+) {
+    match built {
+        Ok((source, local)) => {
             kestrel_mpi::report_setup(mpi, Ok(()));
-            kestrel_mpi::serve(&task.objectives(), &local);
+            kestrel_mpi::serve(&objectives(&source), &local);
         }
         Err(e) => {
             kestrel_mpi::report_setup(mpi, Err(format!("{e:#}")));
             kestrel_mpi::wait_for_stop(mpi);
         }
     }
-    Ok(())
 }
 
 /// A worker of a command it cannot take part in (its config unreadable here): refuses

@@ -146,11 +146,11 @@ fn wait_for_iterations(dir: &Path, n: usize, child: &mut std::process::Child) {
 }
 
 /// The process id of `rank` of the job writing `dir`: from /proc, by its environment.
-fn pid_of_rank(rank: usize, dir: &Path) -> i32 {
+fn pid_of_rank(rank: usize, dir: &Path) -> u32 {
     let want = format!("OMPI_COMM_WORLD_RANK={rank}");
     let dir = dir.to_str().unwrap();
     for entry in std::fs::read_dir("/proc").unwrap().flatten() {
-        let Ok(pid) = entry.file_name().to_string_lossy().parse::<i32>() else {
+        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
             continue;
         };
         let read = |f: &str| std::fs::read(entry.path().join(f)).unwrap_or_default();
@@ -205,24 +205,35 @@ fn uninterrupted(dir: &Path) -> Vec<u8> {
     params(&one)
 }
 
+/// The fault runs' hover search on 2 ranks x 1 thread into `run`, once it has checkpointed
+/// 2 iterations (stderr piped, for the message of how it ends).
+fn two_ranks_two_iterations_in(run: &Path) -> std::process::Child {
+    let mut child = mpirun(2)
+        .args(search_args("hover", &FAULT_SETS, 1, run))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_iterations(run, 2, &mut child);
+    child
+}
+
+/// `kill -SIGNAL pid`, which must succeed.
+fn send_signal(signal: &str, pid: u32) {
+    let sent = Command::new("kill")
+        .args([format!("-{signal}"), pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success(), "kill -{signal} {pid}");
+}
+
 #[test]
 fn a_killed_rank_ends_the_job_and_the_run_resumes_on_other_ranks_or_none() {
     let dir = scratch("mpi-kill");
     let want = uninterrupted(&dir);
     let run = dir.join("killed");
-    let mut child = mpirun(2)
-        .args(search_args("hover", &FAULT_SETS, 1, &run))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    wait_for_iterations(&run, 2, &mut child);
-    let pid = pid_of_rank(1, &run);
-    let killed = Command::new("kill")
-        .args(["-KILL", &pid.to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
+    let mut child = two_ranks_two_iterations_in(&run);
+    send_signal("KILL", pid_of_rank(1, &run));
     let status = wait_with_deadline(&mut child, Duration::from_secs(60));
     let message = std::io::read_to_string(child.stderr.take().unwrap()).unwrap();
     assert!(!status.success(), "mpirun exited 0 after a rank was killed");
@@ -270,18 +281,8 @@ fn sigusr1_to_mpirun_checkpoints_and_the_run_resumes_byte_identical() {
     let dir = scratch("mpi-usr1");
     let want = uninterrupted(&dir);
     let run = dir.join("stopped");
-    let mut child = mpirun(2)
-        .args(search_args("hover", &FAULT_SETS, 1, &run))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    wait_for_iterations(&run, 2, &mut child);
-    let usr1 = Command::new("kill")
-        .args(["-USR1", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(usr1.success());
+    let mut child = two_ranks_two_iterations_in(&run);
+    send_signal("USR1", child.id());
     let status = wait_with_deadline(&mut child, Duration::from_secs(60));
     let message = std::io::read_to_string(child.stderr.take().unwrap()).unwrap();
     assert_eq!(status.code(), Some(138), "{message}");

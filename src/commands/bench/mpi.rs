@@ -64,16 +64,8 @@ pub fn serve(args: &BenchArgs, mpi: &Mpi) -> anyhow::Result<()> {
         return Ok(());
     }
     let threads = threads_per_rank(args, mpi.ranks());
-    match Tasks::new().and_then(|t| Ok((t, LocalEvaluator::new(threads)?))) {
-        Ok((tasks, local)) => {
-            kestrel_mpi::report_setup(mpi, Ok(()));
-            kestrel_mpi::serve(&tasks.objectives(), &local);
-        }
-        Err(e) => {
-            kestrel_mpi::report_setup(mpi, Err(format!("{e:#}")));
-            kestrel_mpi::wait_for_stop(mpi);
-        }
-    }
+    let built = Tasks::new().and_then(|t| Ok((t, LocalEvaluator::new(threads)?)));
+    crate::commands::distributed::serve_built(mpi, built, Tasks::objectives);
     Ok(())
 }
 
