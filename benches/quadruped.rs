@@ -9,14 +9,21 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use kestrel_optim::{Evaluator, LocalEvaluator};
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedObservation, QuadrupedRobot};
 use kestrel_sim::run_episode;
-use kestrel_tasks::gait::{GaitEpisode, GaitObjective, GaitObjectiveSection, default_gait};
+use kestrel_tasks::gait::{
+    GaitEpisode, GaitObjective, GaitObjectiveSection, GaitPolicySection, default_gait,
+};
 
 const BATCH: u64 = 4;
 
 fn aibo() -> GaitObjective {
     let config = QuadrupedConfig::default();
     let robot = QuadrupedRobot::aibo(&config).unwrap();
-    GaitObjective::new(robot, config, GaitObjectiveSection::default())
+    GaitObjective::new(
+        robot,
+        config,
+        GaitPolicySection::default(),
+        GaitObjectiveSection::default(),
+    )
 }
 
 /// One whole episode per iteration, reported per physics step.

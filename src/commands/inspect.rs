@@ -5,6 +5,7 @@
 use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus};
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
 use kestrel_sim::urdf::{self, LoadOptions, RobotReport};
+use kestrel_tasks::gait::{GaitObjectiveSection, GaitPolicySection};
 use serde::Serialize;
 
 use crate::cli::InspectArgs;
@@ -19,12 +20,16 @@ struct ServoReport {
     damping_nms: f32,
     kp: f32,
     kd: f32,
+    /// The fastest the default gait moves this joint's target (`policy.target_speed_fraction`).
+    target_limit_rad_s: f32,
 }
 
 /// What the gait task derives from a quadruped's URDF under the default config.
 #[derive(Debug, Serialize)]
 struct Derived {
     leg_length_m: f32,
+    /// What the objective's m/s values are multiplied by (`objective.scale_to_robot`).
+    objective_speed_scale: f64,
     servos: Vec<ServoReport>,
     default_gait: serde_json::Map<String, serde_json::Value>,
     scales: serde_json::Map<String, serde_json::Value>,
@@ -54,6 +59,7 @@ fn named(values: impl IntoIterator<Item = f64>) -> serde_json::Map<String, serde
 fn derive(model: urdf::RobotModel) -> Option<Derived> {
     let robot = QuadrupedRobot::from_model(model, &QuadrupedConfig::default()).ok()?;
     let legs = &robot.legs;
+    let fraction = GaitPolicySection::default().target_speed_fraction;
     let servos = legs
         .legs
         .iter()
@@ -66,12 +72,14 @@ fn derive(model: urdf::RobotModel) -> Option<Derived> {
             damping_nms: s.damping,
             kp: s.kp,
             kd: s.kd,
+            target_limit_rad_s: fraction * s.velocity,
         })
         .collect();
     let widen = |a: [f32; 12]| a.map(f64::from);
     let (lower, upper) = GaitLocus::bounds_for(legs);
     Some(Derived {
         leg_length_m: legs.leg_length(),
+        objective_speed_scale: GaitObjectiveSection::default().speed_scale(legs.leg_length()),
         servos,
         default_gait: named(widen(GaitLocus::default_for(legs).to_array())),
         scales: named(GaitLocus::search_scale(f64::from(legs.leg_length()))),
@@ -127,16 +135,16 @@ fn print_report(report: &Report) {
 
 fn print_derived(d: &Derived) {
     println!(
-        "derived for kestrel gait (default config), leg length {:.3} m:",
-        d.leg_length_m
+        "derived for kestrel gait (default config), leg length {:.3} m, objective speeds x {:.3}:",
+        d.leg_length_m, d.objective_speed_scale
     );
     println!(
-        "  servo                    effort N m  speed rad/s  damping    kp N m/rad  kd N m s/rad"
+        "  servo                    effort N m  speed rad/s  damping    kp N m/rad  kd N m s/rad  target limit rad/s"
     );
     for s in &d.servos {
         println!(
-            "  {:<24} {:>10.3} {:>12.2} {:>9.4} {:>12.2} {:>13.4}",
-            s.joint, s.effort_nm, s.velocity_rad_s, s.damping_nms, s.kp, s.kd
+            "  {:<24} {:>10.3} {:>12.2} {:>9.4} {:>12.2} {:>13.4} {:>19.2}",
+            s.joint, s.effort_nm, s.velocity_rad_s, s.damping_nms, s.kp, s.kd, s.target_limit_rad_s
         );
     }
     println!("  gait parameter           default      scale        lower        upper");

@@ -62,6 +62,14 @@ fn the_project_aibo_has_its_documented_shape() {
     // aibo-gait.md: about 1.5 kg.
     let mass = report["mass_kg"].as_f64().unwrap();
     assert!((1.3..1.7).contains(&mass), "mass {mass}");
+    // What the default config derives: the Aibo's 6 rad/s servos hold the gait's targets to
+    // 3 rad/s, and its 0.133 m legs scale the objective's speeds by sqrt(0.133 / 0.1301).
+    let derived = &report["derived"];
+    let servo = &derived["servos"][0];
+    assert_eq!(servo["velocity_rad_s"].as_f64(), Some(6.0), "{servo}");
+    assert_eq!(servo["target_limit_rad_s"].as_f64(), Some(3.0), "{servo}");
+    let scale = derived["objective_speed_scale"].as_f64().unwrap();
+    assert!((scale - 1.011).abs() < 1e-3, "{scale}");
     // The plain-text report says the same.
     let o = kestrel(&["inspect", "assets/aibo.urdf"]);
     assert!(o.status.success(), "{}", stderr(&o));

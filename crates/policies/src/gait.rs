@@ -62,8 +62,10 @@ pub struct GaitLocus {
 }
 
 impl Default for GaitLocus {
-    /// A deliberately poor but stable trot for the ERS-210-sized Aibo (about 0.1-0.15 m/s):
-    /// short strides, low steps, a slow period, a long stance.
+    /// A deliberately poor but stable trot for the ERS-210-sized Aibo (about 0.1 m/s): short
+    /// strides, low steps and a long stance, at a quick step. Quick rather than slow because
+    /// a fast trot is reached from a quick one: from a 0.4 or 0.5 s period the search ends in
+    /// a slow, long-strided trot on some seeds (README "## Gait").
     fn default() -> Self {
         Self {
             front_locus_height: 0.015,
@@ -72,11 +74,11 @@ impl Default for GaitLocus {
             rear_locus_height: 0.015,
             rear_locus_x: 0.0,
             rear_locus_y: 0.01,
-            locus_length: 0.035,
+            locus_length: 0.021,
             locus_skew: 0.0,
             front_body_height: 0.105,
             rear_body_height: 0.105,
-            period: 0.5,
+            period: 0.3,
             duty_factor: 0.6,
         }
     }
@@ -380,6 +382,10 @@ pub struct GaitController {
     /// branch the URDF's limits favour.
     home: [[Real; 3]; 4],
     worst_error_m: Real,
+    /// Each joint's fastest target speed, rad/s ([`Self::with_target_speed_limits`]).
+    speed_limits: Option<[Real; 12]>,
+    /// The last targets sent and their time: where the next may move from.
+    sent: Option<(Real, [Real; 12])>,
 }
 
 impl GaitController {
@@ -412,9 +418,21 @@ impl GaitController {
             phase_offset,
             last: [[0.0; 3]; 4],
             worst_error_m: 0.0,
+            speed_limits: None,
+            sent: None,
         };
         c.reset();
         Ok(c)
+    }
+
+    /// The same controller with each joint's target moving at most `rad_s[i]` (leg-major,
+    /// [`kestrel_sim::urdf::LegPosition::ALL`] order): the loci followed as fast as the
+    /// servos can, so a locus faster than a servo is slowed rather than left to saturate it.
+    /// The first targets of an episode (its starting posture) are not limited.
+    pub fn with_target_speed_limits(mut self, rad_s: [Real; 12]) -> Self {
+        self.speed_limits = Some(rad_s);
+        self.reset();
+        self
     }
 
     /// The gait.
@@ -426,7 +444,9 @@ impl GaitController {
     pub fn reset(&mut self) {
         self.last = self.home;
         self.worst_error_m = 0.0;
+        self.sent = None;
         let _ = self.targets(0.0);
+        self.sent = None;
         self.worst_error_m = 0.0;
     }
 
@@ -458,12 +478,31 @@ impl GaitController {
             self.last[l] = sol.q;
             out[3 * l..3 * l + 3].copy_from_slice(&sol.q);
         }
+        self.limit_speed(t, &mut out);
         out
+    }
+
+    /// Moves `targets` (for time `t`) no farther from the last targets sent than the speed
+    /// limits allow, and records them as sent.
+    fn limit_speed(&mut self, t: Real, targets: &mut [Real; 12]) {
+        let Some(limits) = self.speed_limits else {
+            return;
+        };
+        if let Some((then, sent)) = self.sent {
+            let elapsed = (t - then).max(0.0);
+            for ((q, before), limit) in targets.iter_mut().zip(sent).zip(limits) {
+                let reach = limit * elapsed;
+                // max/min, not clamp: never panics, whatever the limit.
+                *q = before + (*q - before).max(-reach).min(reach);
+            }
+        }
+        self.sent = Some((t, *targets));
     }
 
     /// The fastest each joint is commanded to move over one period, rad/s: finite
     /// differences of the joint targets at `samples` instants of the period (the same IK,
-    /// warm-started as in an episode). What the loci ask of the servos, before any physics.
+    /// warm-started as in an episode, within the speed limits if any). What the gait asks of
+    /// the servos, before any physics.
     pub fn peak_target_speeds(&self, samples: usize) -> [Real; 12] {
         let mut c = self.clone();
         c.reset();

@@ -92,9 +92,11 @@ def test_seeded_quadruped_episodes_are_the_rust_episodes_step_for_step():
     env = gym.make(QUADRUPED, episode_s=0.5, terrain="rough", friction=(0.6, 0.9))
     low, high = env.action_space.low, env.action_space.high
     rng = np.random.default_rng(2)
-    actions = (0.5 * (low + high) + 0.1 * (high - low) * rng.uniform(-1, 1, (50, 12))).astype(
-        np.float32
-    )
+    # A random walk of the targets about the middle of the joint ranges: smooth, as a policy's
+    # targets are (the servos track the targets' rate, so independent jumps every 10 ms would
+    # be velocity commands of several rad/s).
+    wander = np.cumsum(0.01 * (high - low) * rng.uniform(-1, 1, (50, 12)), axis=0)
+    actions = (0.5 * (low + high) + wander).astype(np.float32)
     _, rewards, terminated = assert_same_episode(env, 11, actions)
     assert len(rewards) == 50 and terminated[-1] is False
 

@@ -9,11 +9,13 @@ and 8 s at friction 0.7, 0.85 and 1.0:
 | default | 0.125-0.128 | 0.999-1.029            | 6.1-6.4%, 1.7%             | 0.997-1.000  |
 | learned | 0.474-0.518 | 0.906-0.967            | 45.1-45.6%, 42.4-42.6%     | 0.995-1.000  |
 
-Those figures are from the gains of that time (kp 12, kd 0.1, one PGS sweep). With today's
-derived gains the default gait's 8 s walk at friction 0.85 is 0.81 of kestrel's speed in
-MuJoCo (README, "Gait"), the default config's seed-1 gait's 0.999; the 4 s walks below stay
-within the bars. The tolerances leave a margin around the ranges; the speed bar for the
-learned gait is issue 15's (at least 85% of kestrel's speed).
+Those figures are from the servo model and gaits of that time (kp 12, kd 0.1, one PGS sweep,
+no velocity reference or target speed limit). With today's (derived gains, the velocity
+reference, targets held to half the no-load speed) the 8 s walks at friction 0.85 give: the
+default gait 0.0977 m/s in kestrel, MuJoCo/kestrel 0.983, saturation 5.4% and 3.7%; the
+default config's seed-1 gait (LEARNED_GAIT below) 0.4960 m/s, 0.891, 7.9% and 7.4% (README,
+"Gait"). The tolerances leave a margin around those; the speed bar for the learned gait is
+issue 15's (at least 85% of kestrel's speed).
 """
 
 from __future__ import annotations
@@ -33,12 +35,13 @@ from kestrel_rl import mujoco as replay  # noqa: E402  (needs mujoco, checked ab
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "mujoco_replay.py"
 
-#: A fast gait an earlier `kestrel gait` run learned (tests/library/quadruped_fidelity.rs's
-#: LEARNED_GAIT): near the servos' limits, it stresses the contacts and the servo model.
+#: The gait `kestrel gait --config configs/gait.toml` learns (seed 1;
+#: tests/library/quadruped_fidelity.rs's LEARNED_GAIT): quick steps with every joint target at
+#: the servos' speed limit much of the time, it stresses the contacts and the servo model.
 LEARNED_GAIT = np.array(
     [
-        0.020270, 0.009137, 0.006875, 0.023205, -0.034809, 0.019588,
-        0.103651, 0.065548, 0.109801, 0.092921, 0.323276, 0.586784,
+        0.016135, 0.019154, -0.012514, 0.013541, -0.024688, -0.001911,
+        0.051126, -0.057979, 0.111361, 0.085477, 0.167500, 0.736331,
     ]
 )  # fmt: skip
 
@@ -53,8 +56,8 @@ HEIGHT_TOLERANCE = 0.02
 #: versions of either engine.
 DEFAULT_SPEED_RATIO = (0.9, 1.1)
 
-#: The learned gait is 4-9% slower in MuJoCo: more than the default gait, because its
-#: saturated servos leave the motion to the contacts, where the engines differ most.
+#: The learned gait is about 11% slower in MuJoCo: more than the default gait, because its
+#: quick steps leave more of the motion to the contacts, where the engines differ most.
 LEARNED_SPEED_RATIO = (0.85, 1.1)
 
 
@@ -115,19 +118,42 @@ def test_the_setup_is_the_urdfs_own(task):
 
 def test_the_servo_model_is_kestrels():
     servo = {"effort_nm": 1.2, "velocity_rad_s": 6.0, "kp": 12.0, "kd": 0.1, "limits_rad": [-1, 1]}
-    model = replay.ServoModel({"servos": [servo] * 4, "servo_line": True})
+    setup = {"servos": [servo] * 4, "servo_line": True, "velocity_feedforward": True}
+    model = replay.ServoModel({**setup, "control_dt": 0.01})
+    still = np.zeros(4)
     # Driving along the motion at half the no-load speed: half the effort is available.
     # Braking against it: the full effort. Within the effort: the PD torque itself. A NaN
     # target holds the joint where it is.
     targets = np.array([0.5, -0.5, 0.05, np.nan])
-    torque, saturated = model.torques(targets, np.zeros(4), np.array([3.0, 3.0, 0.0, 0.0]))
+    torque, saturated = model.torques(targets, still, np.zeros(4), np.array([3.0, 3.0, 0.0, 0.0]))
     np.testing.assert_allclose(torque, [0.6, -1.2, 0.6, 0.0])
     assert saturated == 2
     # Targets beyond the limits are clamped into them first: 12 x (1 - 0.1) = 10.8 N m asked.
     targets = np.array([5.0, -5.0, 0.0, 0.0])
-    torque, saturated = model.torques(targets, np.array([0.1, 0.1, 0.5, -0.5]), np.zeros(4))
+    torque, saturated = model.torques(targets, still, np.array([0.1, 0.1, 0.5, -0.5]), still)
     np.testing.assert_allclose(torque, [1.2, -1.2, -1.2, 1.2])
     assert saturated == 4
+
+
+def test_the_servo_tracks_the_targets_rate():
+    servo = {"effort_nm": 1.2, "velocity_rad_s": 6.0, "kp": 12.0, "kd": 0.1, "limits_rad": [-1, 1]}
+    setup = {"servos": [servo] * 3, "servo_line": True, "control_dt": 0.01}
+    model = replay.ServoModel({**setup, "velocity_feedforward": True})
+    # The first control step has no reference; then the clamped targets' rate, and zero
+    # where a target is not finite.
+    np.testing.assert_allclose(model.reference(np.array([0.0, 0.9, 0.0])), 0.0)
+    # (the second is clamped into its limits, 0.9 to 1.0, and its 10 rad/s capped at 6)
+    np.testing.assert_allclose(model.reference(np.array([0.02, 1.5, np.nan])), [2.0, 6.0, 0.0])
+    # A joint on its moving target at the target's speed needs no torque.
+    torque, saturated = model.torques(np.array([0.02, 1.0, 0.0]), np.array([2.0, 0.0, 0.0]),
+                                      np.array([0.02, 1.0, 0.0]), np.array([2.0, 0.0, 0.0]))
+    np.testing.assert_allclose(torque, 0.0)
+    assert saturated == 0
+    model.reset()
+    np.testing.assert_allclose(model.reference(np.array([0.5, 0.5, 0.5])), 0.0)
+    position_only = replay.ServoModel({**setup, "velocity_feedforward": False})
+    position_only.reference(np.zeros(3))
+    np.testing.assert_allclose(position_only.reference(np.ones(3)), 0.0)
 
 
 @pytest.mark.parametrize("gait", ["default", "learned"])
@@ -144,18 +170,18 @@ def test_both_engines_walk_without_falling_at_similar_speeds(comparisons, gait, 
     c = comparisons[gait]
     assert not c.kestrel.fell and not c.mujoco.fell, c
     assert c.kestrel.steps == c.mujoco.steps == 400  # WALK_S at 100 Hz
-    assert c.kestrel.speed_m_s > (0.1 if gait == "default" else 0.4), c
+    assert c.kestrel.speed_m_s > (0.07 if gait == "default" else 0.4), c
     low, high = bounds
     assert low <= c.speed_ratio <= high, c
 
 
 def test_saturation_is_counted_alike(comparisons):
-    # The slow default gait asks little of the servos in both engines, the learned one asks
-    # for more than they have over a third of the time in both (rapier's softer tracking of
-    # the slow gait makes kestrel's figure the higher one there).
-    default, learned = comparisons["default"], comparisons["learned"]
-    assert default.mujoco.saturation < 0.1 and default.kestrel.saturation < 0.1
-    assert learned.mujoco.saturation > 0.3 and learned.kestrel.saturation > 0.3
+    # Both gaits' targets move at most half the servos' no-load speed, so in both engines the
+    # servos have the torque asked of them most of the time; the engines agree to within a
+    # few points (rapier's softer tracking makes kestrel's figure the higher one).
+    for c in comparisons.values():
+        assert c.mujoco.saturation < 0.15 and c.kestrel.saturation < 0.15, c
+        assert abs(c.mujoco.saturation - c.kestrel.saturation) < 0.04, c
 
 
 def test_the_command_line_reports_both_engines(task, gait_toml, tmp_path):

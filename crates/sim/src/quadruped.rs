@@ -173,6 +173,8 @@ pub struct QuadrupedEnv {
     ccd: CCDSolver,
     soft_bodies: SoftBodySet,
     initial_joints: [Real; 12],
+    /// The last control step's targets: the servos' velocity reference is their rate.
+    previous_targets: Option<[Real; 12]>,
     gravity: Vector,
     time: Real,
     steps: usize,
@@ -228,6 +230,7 @@ impl QuadrupedEnv {
             ccd: CCDSolver::new(),
             soft_bodies: SoftBodySet::new(),
             initial_joints: [0.0; 12],
+            previous_targets: None,
             gravity: Vector::new(0.0, 0.0, -9.81),
             time: 0.0,
             steps: 0,
@@ -404,10 +407,37 @@ impl QuadrupedEnv {
             })
     }
 
-    /// Set the motors' targets and the servo torque available at the current joint speeds.
-    // Joint i indexes four parallel arrays (targets, servos, links, dofs).
+    /// The servos' velocity reference for this control step's `targets`: how fast the
+    /// targets moved since the last control step (their rate over one control period), at
+    /// most each servo's no-load speed (no servo is asked to outrun itself, however far a
+    /// target jumps), or zero where that is unknown (the first step, a non-finite target) or
+    /// the servos track position only (`servo.velocity_feedforward` off).
+    fn velocity_reference(&mut self, targets: &[Real; 12]) -> [Real; 12] {
+        let mut reference = [0.0; 12];
+        if !self.config.servo.velocity_feedforward {
+            return reference;
+        }
+        if let Some(previous) = self.previous_targets {
+            let rate = 1.0 / self.config.control_dt();
+            for (i, r) in reference.iter_mut().enumerate() {
+                let servo = &self.robot.servos[i];
+                let [lo, hi] = servo.limits;
+                let [now, before] = [targets[i], previous[i]].map(|q| q.max(lo).min(hi));
+                let v = ((now - before) * rate)
+                    .max(-servo.velocity)
+                    .min(servo.velocity);
+                *r = if v.is_finite() { v } else { 0.0 };
+            }
+        }
+        self.previous_targets = Some(*targets);
+        reference
+    }
+
+    /// Set the motors' targets, their velocity `reference` and the servo torque available at
+    /// the current joint speeds.
+    // Joint i indexes five parallel arrays (targets, references, servos, links, dofs).
     #[allow(clippy::needless_range_loop)]
-    fn drive(&mut self, targets: &[Real; 12]) {
+    fn drive(&mut self, targets: &[Real; 12], reference: &[Real; 12]) {
         let servo_line = self.config.servo.enabled;
         let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
             return;
@@ -425,7 +455,7 @@ impl QuadrupedEnv {
             } else {
                 q
             };
-            let torque = s.kp * (target - q) - s.kd * v;
+            let torque = s.kp * (target - q) + s.kd * (reference[i] - v);
             // A DC servo's torque falls with back-EMF when driving along the motion; braking
             // against it keeps the full stall torque.
             let available = if servo_line && torque * v > 0.0 {
@@ -444,7 +474,7 @@ impl QuadrupedEnv {
             self.acc.joint_substeps += 1;
             link.joint
                 .data
-                .set_motor_position(JointAxis::AngX, target, s.kp, s.kd)
+                .set_motor(JointAxis::AngX, target, reference[i], s.kp, s.kd)
                 .set_motor_max_force(JointAxis::AngX, available);
         }
     }
@@ -586,6 +616,7 @@ impl Env for QuadrupedEnv {
         self.steps = 0;
         self.done = false;
         self.acc = Accumulators::default();
+        self.previous_targets = None;
         let (centre, rot, _, _) = self.torso();
         self.start = centre;
         self.forward_world = walking_direction(rot);
@@ -603,6 +634,7 @@ impl Env for QuadrupedEnv {
             };
         }
         let (before, _, _, _) = self.torso();
+        let reference = self.velocity_reference(action);
         let mut state_finite = true;
         for _ in 0..self.config.control_substeps {
             // A non-finite state must not reach rapier again: its solver asserts on NaN.
@@ -610,7 +642,7 @@ impl Env for QuadrupedEnv {
                 state_finite = false;
                 break;
             }
-            self.drive(action);
+            self.drive(action, &reference);
             if !self.physics_step() {
                 state_finite = false;
                 break;

@@ -7,7 +7,9 @@ use std::time::Instant;
 use kestrel_optim::{Evaluator, Search};
 use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::run_episode;
-use kestrel_tasks::gait::{GaitConfig, GaitObjective, GaitObjectiveSection, GaitScore};
+use kestrel_tasks::gait::{
+    GaitConfig, GaitObjective, GaitObjectiveSection, GaitPolicySection, GaitScore,
+};
 use kestrel_tasks::{GaitTask, Task};
 
 /// The gait objective of the bundled Aibo under `config`, scored as `kestrel gait` scores.
@@ -16,6 +18,7 @@ pub fn aibo_objective(config: &QuadrupedConfig) -> anyhow::Result<GaitObjective>
     Ok(GaitObjective::new(
         robot,
         config.clone(),
+        GaitPolicySection::default(),
         GaitObjectiveSection::default(),
     ))
 }

@@ -127,3 +127,55 @@ fn trot_pairs_are_half_a_period_apart() {
         assert!((fl.z - rr.z).abs() < 1e-5, "diagonal pair in phase");
     }
 }
+
+#[test]
+fn speed_limited_targets_never_outrun_the_limits_and_follow_slow_loci_exactly() {
+    let r = robot(&aibo());
+    let fast = GaitLocus {
+        period: 0.16,
+        locus_length: 0.07,
+        ..GaitLocus::default_for(&r.legs)
+    };
+    // The default gait at 2.5 times its period asks at most 2.4 rad/s of any joint.
+    let slow = GaitLocus {
+        period: 1.25,
+        ..GaitLocus::default_for(&r.legs)
+    };
+    let limits = [3.0; 12];
+    let control_dt = 0.01;
+    for (locus, should_bind) in [(fast, true), (slow, false)] {
+        let mut free = GaitController::new(&r.legs, locus).unwrap();
+        let mut limited = free.clone().with_target_speed_limits(limits);
+        // The episode starts in the unlimited posture.
+        assert_eq!(limited.starting_posture(), free.starting_posture());
+        let mut previous = limited.targets(0.0);
+        let _ = free.targets(0.0);
+        let mut largest_gap: f32 = 0.0;
+        for k in 1..=100 {
+            let t = k as f32 * control_dt;
+            let (q, q_free) = (limited.targets(t), free.targets(t));
+            for i in 0..12 {
+                let speed = (q[i] - previous[i]).abs() / control_dt;
+                assert!(
+                    speed <= limits[i] * 1.0001,
+                    "joint {i} at {speed} rad/s, t {t}"
+                );
+                largest_gap = largest_gap.max((q[i] - q_free[i]).abs());
+            }
+            previous = q;
+        }
+        if should_bind {
+            assert!(
+                largest_gap > 0.05,
+                "the fast locus was not slowed: {largest_gap}"
+            );
+        } else {
+            assert_eq!(
+                largest_gap, 0.0,
+                "a locus within the limits must be followed exactly"
+            );
+        }
+        let peak = limited.peak_target_speeds(50);
+        assert!(peak.iter().all(|v| *v <= 3.0 * 1.0001), "{peak:?}");
+    }
+}

@@ -11,8 +11,12 @@
   joint speeds, torso orientation quaternion (x, y, z, w), torso angular and linear
   velocity, float32. Action: 12 joint position targets within the joint limits (leg-major,
   front-left, front-right, hind-left, hind-right; body outwards), driven through the servo
-  model. Reward: forward progress (m) per control step. Terminated on a fall, truncated at
-  the episode length.
+  model (its velocity reference is the targets' rate from one step to the next, capped at
+  the no-load speed: an agent that moves its targets smoothly is tracked closely, and
+  independent noise on every step's targets becomes velocity commands; ``env={"servo":
+  {"velocity_feedforward": False}}`` makes it a position-only servo). Reward: forward
+  progress (m) per control step.
+  Terminated on a fall, truncated at the episode length.
 
 Both step in Rust with the GIL released. ``reset(seed=s)`` runs scenario ``s`` of the Rust
 environment (its gusts and wind, or terrain and friction), so a seeded episode is the Rust

@@ -11,7 +11,9 @@ What is the same in both engines (taken from ``GaitTask.replay_setup()``):
 - the URDF's links, masses, inertias and joints; a free-floating base; flat ground;
 - the servo model, evaluated in Python at every physics step exactly as kestrel's
   ``QuadrupedEnv::drive`` does: the target clamped into the joint limits, the PD torque
-  ``kp (target - q) - kd qdot``, capped at the available torque (``effort`` scaled by
+  ``kp (target - q) + kd (reference - qdot)``, where the velocity reference is the clamped
+  targets' rate over the last control period, at most the no-load speed (zero on the first,
+  and with ``velocity_feedforward`` off), capped at the available torque (``effort`` scaled by
   ``1 - |qdot| / velocity`` while driving along the motion, the full ``effort`` while
   braking), applied as a joint torque (no MuJoCo actuators, so nothing else clamps it);
 - each joint's damping and the rotor armature; the physics step and control period;
@@ -115,13 +117,37 @@ class ServoModel:
         self.kd = np.array([s["kd"] for s in servos])
         self.lower, self.upper = np.array([s["limits_rad"] for s in servos]).T
         self.torque_speed_line = bool(setup["servo_line"])
+        self.velocity_feedforward = bool(setup["velocity_feedforward"])
+        self.control_dt = float(setup["control_dt"])
+        self.previous: np.ndarray | None = None
 
-    def torques(self, targets: np.ndarray, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, int]:
+    def reset(self) -> None:
+        """Forget the last targets (an episode starts with no velocity reference)."""
+        self.previous = None
+
+    def reference(self, targets: np.ndarray) -> np.ndarray:
+        """The velocity reference of one control step's ``targets`` (kestrel's
+        ``QuadrupedEnv::velocity_reference``); call once per control step."""
+        clamped = np.clip(targets, self.lower, self.upper)
+        reference = np.zeros_like(clamped)
+        if not self.velocity_feedforward:
+            return reference
+        if self.previous is not None:
+            with np.errstate(invalid="ignore"):
+                rate = (clamped - self.previous) / self.control_dt
+                rate = np.clip(rate, -self.velocity, self.velocity)
+            reference = np.where(np.isfinite(rate), rate, 0.0)
+        self.previous = clamped
+        return reference
+
+    def torques(
+        self, targets: np.ndarray, reference: np.ndarray, q: np.ndarray, qd: np.ndarray
+    ) -> tuple[np.ndarray, int]:
         """The motor torques at joint angles ``q`` and speeds ``qd``, and how many joints
         asked for more than the motor had (kestrel's saturation count)."""
         # A non-finite target holds the joint where it is, as kestrel does.
         target = np.where(np.isfinite(targets), np.clip(targets, self.lower, self.upper), q)
-        pd = self.kp * (target - q) - self.kd * qd
+        pd = self.kp * (target - q) + self.kd * (reference - qd)
         available = self.effort
         if self.torque_speed_line:
             # Back-EMF takes torque only while the motor drives along the motion.
@@ -230,15 +256,17 @@ class MujocoQuadruped:
         lowest = min(self.data.geom_xpos[g][2] - self.model.geom_size[g][0] for g in self.feet)
         self.data.qpos[self.base_qpos + 2] = START_CLEARANCE_M - lowest
         mujoco.mj_forward(self.model, self.data)
+        self.servo.reset()
         self.saturated = 0
         self.joint_substeps = 0
 
     def control_step(self, targets: np.ndarray) -> None:
         """One control period of ``targets``: the servo model at every physics step."""
+        reference = self.servo.reference(targets)
         for _ in range(self.setup["control_substeps"]):
             q = self.data.qpos[self.qpos_index]
             qd = self.data.qvel[self.dof_index]
-            torque, saturated = self.servo.torques(targets, q, qd)
+            torque, saturated = self.servo.torques(targets, reference, q, qd)
             self.data.qfrc_applied[self.dof_index] = torque
             self.saturated += saturated
             self.joint_substeps += len(torque)

@@ -156,6 +156,8 @@ pub struct ReplaySetup {
     pub servos: Vec<JointServo>,
     /// The servos' torque-speed line is on (off: a constant cap of `effort`).
     pub servo_line: bool,
+    /// The servos track the targets' rate as a velocity reference (see `QuadrupedEnv`).
+    pub velocity_feedforward: bool,
     /// Rotor armature on every leg joint, kg m^2.
     pub armature: f32,
     /// Physics time step, s.
@@ -221,6 +223,7 @@ pub fn replay_setup(objective: &GaitObjective) -> ReplaySetup {
         urdf: urdf.canonicalize().unwrap_or(urdf),
         servos,
         servo_line: config.servo.enabled,
+        velocity_feedforward: config.servo.velocity_feedforward,
         armature: config.armature,
         dt: config.dt,
         control_substeps: config.control_substeps,

@@ -26,6 +26,13 @@ pub struct ServoConfig {
     /// that eats the whole torque) by an Aibo-class servo scaled to the robot, with a warning.
     /// Off: such values are refused (or, for damping, kept with a warning).
     pub replace_placeholders: bool,
+    /// The PD loop tracks the targets' velocity as well as their position, as a servo
+    /// following a streamed trajectory does: the velocity reference is the targets' rate over
+    /// the last control period (at most the no-load speed), so the damping term resists only
+    /// the lag. Off: a position
+    /// servo, whose damping brakes every motion (the joint lags a moving target by
+    /// `kd / kp` times its speed and saturates sooner).
+    pub velocity_feedforward: bool,
 }
 
 impl ServoConfig {
@@ -52,6 +59,7 @@ impl Default for ServoConfig {
             velocity_rad_s: None,
             damping_nms: None,
             replace_placeholders: true,
+            velocity_feedforward: true,
         }
     }
 }

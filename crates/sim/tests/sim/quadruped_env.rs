@@ -261,3 +261,40 @@ fn print_derived_servos() {
         }
     }
 }
+
+/// Mean absolute tracking error of the front-left hip joint, and the saturation, while it
+/// swings through a 2 Hz, 0.3 rad sine (3.8 rad/s at its fastest) with the others still.
+fn swing_tracking(velocity_feedforward: bool) -> (f32, f32) {
+    let mut config = QuadrupedConfig {
+        episode_s: 2.0,
+        ..Default::default()
+    };
+    config.servo.velocity_feedforward = velocity_feedforward;
+    let mut e = env(config);
+    let target = |t: f32| 0.3 * (std::f32::consts::TAU * 2.0 * t).sin();
+    let mut obs = e.reset(2);
+    let (mut error, mut samples) = (0.0, 0);
+    while !e.is_done() {
+        let mut q = [0.0; 12];
+        q[0] = target(obs.time);
+        obs = e.step(&q).observation;
+        if obs.time > 0.5 {
+            error += (obs.joint_positions[0] - target(obs.time - 0.01)).abs();
+            samples += 1;
+        }
+    }
+    (error / samples as f32, e.outcome().saturation)
+}
+
+#[test]
+fn velocity_feedforward_tracks_a_moving_target_closer() {
+    let (tracking, tracking_saturation) = swing_tracking(true);
+    let (position_only, position_only_saturation) = swing_tracking(false);
+    // Without the reference, the damping brakes the motion and the joint lags by about
+    // kd / kp times its speed; with it, only the servo's own dynamics remain.
+    assert!(
+        tracking < 0.6 * position_only,
+        "{tracking} rad vs {position_only} rad"
+    );
+    assert!(tracking_saturation <= position_only_saturation);
+}

@@ -8,6 +8,7 @@ use kestrel_config::file::resolve;
 use kestrel_config::{ConfigFile, ConfigKind, KeyError};
 use kestrel_optim::SearchConfig;
 use kestrel_policies::GAIT_PARAM_NAMES;
+use kestrel_policies::gait::AIBO_LEG_LENGTH_M;
 use kestrel_sim::quadruped::QuadrupedConfig;
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +27,36 @@ impl Default for GaitRobotSection {
         Self {
             urdf: PathBuf::from("assets/aibo.urdf"),
         }
+    }
+}
+
+/// `[policy]`: how the gait's loci become joint targets.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitPolicySection {
+    /// Each joint's target moves at most this fraction of its servo's no-load speed
+    /// (`kestrel inspect` shows the speeds); 0: no limit.
+    ///
+    /// Why: a servo on its torque-speed line has no torque left near its no-load speed, so
+    /// a locus that asks for more is not followed; it saturates the servo instead, and the
+    /// feet no longer trace the locus the parameters describe. Held to half the no-load
+    /// speed, the targets stay where the servo keeps half its torque in hand, and a fast
+    /// locus is followed as fast as the servo can (README "## Gait" has the measured effect).
+    pub target_speed_fraction: f32,
+}
+
+impl Default for GaitPolicySection {
+    fn default() -> Self {
+        Self {
+            target_speed_fraction: 0.5,
+        }
+    }
+}
+
+impl GaitPolicySection {
+    /// Checks the values; keys are relative to `[policy]`.
+    pub fn validate(&self) -> Result<(), KeyError> {
+        non_negative("target_speed_fraction", self.target_speed_fraction)
     }
 }
 
@@ -70,24 +101,40 @@ pub struct GaitObjectiveSection {
     pub servo_demand_allowance: f64,
     /// Length of the search's episodes, s (the held-out episodes last `env.episode_s`).
     pub search_episode_s: f32,
+    /// The speeds above (the `_m_s` keys) are for legs as long as the ERS-210's (0.1301 m)
+    /// and scale with the square root of the robot's leg length over that (equal Froude
+    /// number), so that a penalty weighs as much against a big robot's speed as against the
+    /// Aibo's. Off: as given, for any robot.
+    pub scale_to_robot: bool,
 }
 
 impl Default for GaitObjectiveSection {
     fn default() -> Self {
         Self {
             fall_penalty_m_s: 0.5,
-            saturation_penalty_m_s: 0.5,
-            saturation_allowance: 0.3,
+            saturation_penalty_m_s: 1.0,
+            saturation_allowance: 0.13,
             slip_penalty: 1.0,
-            slip_allowance_m_s: 0.05,
+            slip_allowance_m_s: 0.04,
             servo_demand_penalty_m_s: 0.0,
             servo_demand_allowance: 0.7,
             search_episode_s: 3.0,
+            scale_to_robot: true,
         }
     }
 }
 
 impl GaitObjectiveSection {
+    /// What the speeds (the `_m_s` keys) are multiplied by for a robot whose legs are
+    /// `leg_length_m` long (`scale_to_robot`).
+    pub fn speed_scale(&self, leg_length_m: f32) -> f64 {
+        if self.scale_to_robot {
+            f64::from(leg_length_m / AIBO_LEG_LENGTH_M).sqrt()
+        } else {
+            1.0
+        }
+    }
+
     /// Checks the weights; keys are relative to `[objective]`.
     pub fn validate(&self) -> Result<(), KeyError> {
         non_negative("fall_penalty_m_s", self.fall_penalty_m_s)?;
@@ -134,9 +181,12 @@ pub struct GaitConfig {
     #[serde(default)]
     pub env: QuadrupedConfig,
     /// Initial gait parameters by name; any not given take the robot's default gait (a
-    /// deliberately slow trot scaled to its legs).
+    /// deliberately poor trot (short quick steps) scaled to its legs).
     #[serde(default)]
     pub initial: BTreeMap<String, f64>,
+    /// How the gait drives the joints.
+    #[serde(default)]
+    pub policy: GaitPolicySection,
     /// How episodes are scored.
     #[serde(default)]
     pub objective: GaitObjectiveSection,
@@ -156,6 +206,7 @@ impl GaitConfig {
             robot: GaitRobotSection { urdf: urdf.into() },
             env: QuadrupedConfig::default(),
             initial: BTreeMap::new(),
+            policy: GaitPolicySection::default(),
             objective: GaitObjectiveSection::default(),
             search: SearchConfig::default(),
             eval: GaitEvalSection::default(),
@@ -177,6 +228,7 @@ impl ConfigFile for GaitConfig {
     fn validate(&self) -> Result<(), KeyError> {
         self.env.validate().map_err(|e| e.within("env"))?;
         check_initial(&self.initial, &GAIT_PARAM_NAMES, "gait").map_err(|e| e.within("initial"))?;
+        self.policy.validate().map_err(|e| e.within("policy"))?;
         self.objective
             .validate()
             .map_err(|e| e.within("objective"))?;

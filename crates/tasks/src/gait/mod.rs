@@ -7,7 +7,9 @@ mod objective;
 mod score;
 mod watch;
 
-pub use config::{GaitConfig, GaitEvalSection, GaitObjectiveSection, GaitRobotSection};
+pub use config::{
+    GaitConfig, GaitEvalSection, GaitObjectiveSection, GaitPolicySection, GaitRobotSection,
+};
 pub use objective::{GaitEpisode, GaitObjective, metric, servo_demand};
 pub use score::{GaitEvaluation, GaitScore, RobotSize, RobustnessRow, robustness_settings};
 pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_samples};
@@ -48,14 +50,29 @@ impl GaitTask {
         let sweep = robustness_settings(&config.env)
             .into_iter()
             .map(|(setting, env)| {
-                let objective = GaitObjective::new(robot.clone(), env, config.objective.clone());
+                let objective = GaitObjective::new(
+                    robot.clone(),
+                    env,
+                    config.policy.clone(),
+                    config.objective.clone(),
+                );
                 (setting, objective)
             })
             .collect();
         let mut search_env = config.env.clone();
         search_env.episode_s = config.objective.search_episode_s;
-        let search = GaitObjective::new(robot.clone(), search_env, config.objective.clone());
-        let held_out = GaitObjective::new(robot, config.env.clone(), config.objective.clone());
+        let search = GaitObjective::new(
+            robot.clone(),
+            search_env,
+            config.policy.clone(),
+            config.objective.clone(),
+        );
+        let held_out = GaitObjective::new(
+            robot,
+            config.env.clone(),
+            config.policy.clone(),
+            config.objective.clone(),
+        );
         Ok(Self {
             config,
             space,
@@ -81,7 +98,7 @@ impl GaitTask {
         self.held_out.robot()
     }
 
-    /// The robot's default initial gait (a deliberately slow trot scaled to its legs).
+    /// The robot's default initial gait (a deliberately poor trot (short quick steps) scaled to its legs).
     pub fn default_params(&self) -> Vec<f64> {
         default_gait(self.robot())
     }
@@ -125,7 +142,7 @@ impl GaitTask {
     }
 }
 
-/// `robot`'s default gait: a deliberately slow trot scaled to its legs.
+/// `robot`'s default gait: a deliberately poor trot (short quick steps) scaled to its legs.
 pub fn default_gait(robot: &QuadrupedRobot) -> Vec<f64> {
     GaitLocus::default_for(&robot.legs)
         .to_array()
@@ -352,7 +369,9 @@ mod tests {
         assert!(err.contains("not a valid gait"), "{err}");
         let r = t.gait().rollout(&params, 0);
         assert_eq!(r.status, kestrel_optim::RolloutStatus::Terminated);
-        assert_eq!(r.episode_return, -t.config().objective.fall_penalty_m_s);
+        // The fall penalty, scaled to the robot (`objective.scale_to_robot`).
+        let penalty = t.config().objective.fall_penalty_m_s * t.gait().speed_scale();
+        assert_eq!(r.episode_return, -penalty);
     }
 
     #[test]

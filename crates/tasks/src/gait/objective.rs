@@ -6,7 +6,7 @@ use kestrel_policies::{GaitController, GaitLocus};
 use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::{EnvPool, Observer, run_episode};
 
-use super::config::GaitObjectiveSection;
+use super::config::{GaitObjectiveSection, GaitPolicySection};
 
 /// Slots of a gait rollout's [`Rollout::metrics`].
 pub mod metric {
@@ -56,15 +56,20 @@ pub enum GaitEpisode {
 pub struct GaitObjective {
     robot: QuadrupedRobot,
     env: QuadrupedConfig,
+    policy: GaitPolicySection,
     objective: GaitObjectiveSection,
+    /// What the objective's speeds are multiplied by for this robot
+    /// (`objective.scale_to_robot`).
+    speed_scale: f64,
     pool: EnvPool<QuadrupedEnv>,
 }
 
 impl GaitObjective {
-    /// `robot` under `env` (validated), scored by `objective`.
+    /// `robot` under `env` (validated), driven as `policy` says, scored by `objective`.
     pub fn new(
         robot: QuadrupedRobot,
         env: QuadrupedConfig,
+        policy: GaitPolicySection,
         objective: GaitObjectiveSection,
     ) -> Self {
         let pool = {
@@ -74,10 +79,13 @@ impl GaitObjective {
                     .expect("the config was validated when the robot loaded")
             })
         };
+        let speed_scale = objective.speed_scale(robot.legs.leg_length());
         Self {
             robot,
             env,
+            policy,
             objective,
+            speed_scale,
             pool,
         }
     }
@@ -104,7 +112,14 @@ impl GaitObjective {
         for (dst, src) in a.iter_mut().zip(params) {
             *dst = *src as f32;
         }
-        GaitController::new(&self.robot.legs, GaitLocus::from_array(a))
+        let controller = GaitController::new(&self.robot.legs, GaitLocus::from_array(a))?;
+        let fraction = self.policy.target_speed_fraction;
+        Ok(if fraction > 0.0 {
+            let limits = std::array::from_fn(|i| fraction * self.robot.servos[i].velocity);
+            controller.with_target_speed_limits(limits)
+        } else {
+            controller
+        })
     }
 
     /// Runs one episode of `params` on scenario `seed` on a pooled world, shown to
@@ -145,21 +160,28 @@ impl GaitObjective {
     /// slip penalties ([`GaitObjectiveSection`]).
     pub fn episode_score(&self, episode: &GaitEpisode) -> f64 {
         let o = &self.objective;
+        let k = self.speed_scale;
         match episode {
             GaitEpisode::Ran(m, demand) => {
                 let speed = f64::from(m.distance_m) / f64::from(self.env.episode_s);
-                let fall = if m.fell { o.fall_penalty_m_s } else { 0.0 };
+                let fall = if m.fell { k * o.fall_penalty_m_s } else { 0.0 };
                 let saturated = (f64::from(m.saturation) - o.saturation_allowance).max(0.0);
-                let slipping = (f64::from(m.foot_slip_m_s) - o.slip_allowance_m_s).max(0.0);
+                let slipping = (f64::from(m.foot_slip_m_s) - k * o.slip_allowance_m_s).max(0.0);
                 let demanding = (f64::from(*demand) - o.servo_demand_allowance).max(0.0);
                 speed
                     - fall
-                    - o.saturation_penalty_m_s * saturated
+                    - k * o.saturation_penalty_m_s * saturated
                     - o.slip_penalty * slipping
-                    - o.servo_demand_penalty_m_s * demanding
+                    - k * o.servo_demand_penalty_m_s * demanding
             }
-            GaitEpisode::Invalid(_) => -o.fall_penalty_m_s,
+            GaitEpisode::Invalid(_) => -k * o.fall_penalty_m_s,
         }
+    }
+
+    /// What the objective's speeds (`objective.*_m_s`) are multiplied by for this robot: the
+    /// square root of its leg length over the ERS-210's, or 1 (`objective.scale_to_robot`).
+    pub fn speed_scale(&self) -> f64 {
+        self.speed_scale
     }
 
     /// The episode as the search sees it.
@@ -206,7 +228,7 @@ mod tests {
 
     fn objective(env: QuadrupedConfig, section: GaitObjectiveSection) -> GaitObjective {
         let robot = QuadrupedRobot::aibo(&env).unwrap();
-        GaitObjective::new(robot, env, section)
+        GaitObjective::new(robot, env, GaitPolicySection::default(), section)
     }
 
     fn ran(distance_m: f32, fell: bool, saturation: f32) -> GaitEpisode {
@@ -233,6 +255,7 @@ mod tests {
                 servo_demand_penalty_m_s: 1.0,
                 servo_demand_allowance: 0.7,
                 search_episode_s: 3.0,
+                scale_to_robot: false,
             },
         );
         let s = f64::from(t.env_config().episode_s);
@@ -270,19 +293,84 @@ mod tests {
     fn the_default_objective_charges_saturation_and_slip_beyond_their_allowances() {
         let t = objective(QuadrupedConfig::default(), GaitObjectiveSection::default());
         let s = f64::from(t.env_config().episode_s);
-        // Within the allowances (30% saturation, 0.05 m/s slip) a gait scores its speed.
-        assert!((t.episode_score(&ran(2.0, false, 0.25)) - 2.0 / s).abs() < 1e-9);
-        // Beyond them, 0.5 m/s per unit of saturation and 1 m/s per m/s of slip.
-        let saturated = 0.5 * (f64::from(0.9f32) - 0.3);
+        // The bundled Aibo's legs are 0.1330 m long: its speeds are the ERS-210's x 1.011.
+        let k = t.speed_scale();
+        let expected = (f64::from(t.robot().legs.leg_length()) / 0.1301).sqrt();
+        assert!(
+            (k - expected).abs() < 1e-6 && (k - 1.011).abs() < 1e-3,
+            "{k}"
+        );
+        // Within the allowances (13% saturation, 0.04 m/s slip) a gait scores its speed.
+        assert!((t.episode_score(&ran(2.0, false, 0.12)) - 2.0 / s).abs() < 1e-9);
+        // Beyond them, 1 m/s per unit of saturation and 1 m/s per m/s of slip; a fall 0.5.
+        let saturated = k * (f64::from(0.9f32) - 0.13);
         assert!((t.episode_score(&ran(2.0, false, 0.9)) - (2.0 / s - saturated)).abs() < 1e-9);
+        assert!((t.episode_score(&ran(2.0, true, 0.1)) - (2.0 / s - k * 0.5)).abs() < 1e-9);
         let slipping = EpisodeMetrics {
             distance_m: 2.0,
             foot_slip_m_s: 0.15,
             ..Default::default()
         };
-        let slip = f64::from(0.15f32) - 0.05;
+        let slip = f64::from(0.15f32) - k * 0.04;
         let score = t.episode_score(&GaitEpisode::Ran(slipping, 0.5));
         assert!((score - (2.0 / s - slip)).abs() < 1e-9, "{score}");
+    }
+
+    #[test]
+    fn penalties_scale_with_the_robot_by_equal_froude_number() {
+        let env = QuadrupedConfig::default();
+        let a1 = format!(
+            "{}/../../../shared/urdf-corpus/unitree_a1.urdf",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let robot = QuadrupedRobot::load(&a1, &env).unwrap();
+        let legs = f64::from(robot.legs.leg_length());
+        let scaled = GaitObjective::new(
+            robot.clone(),
+            env.clone(),
+            GaitPolicySection::default(),
+            GaitObjectiveSection::default(),
+        );
+        assert!((scaled.speed_scale() - (legs / 0.1301).sqrt()).abs() < 1e-6);
+        assert!(
+            scaled.speed_scale() > 1.5,
+            "the A1's legs are over twice the Aibo's"
+        );
+        let as_given = GaitObjective::new(
+            robot,
+            env,
+            GaitPolicySection::default(),
+            GaitObjectiveSection {
+                scale_to_robot: false,
+                ..Default::default()
+            },
+        );
+        assert_eq!(as_given.speed_scale(), 1.0);
+        let fallen = ran(0.0, true, 0.0);
+        assert!((as_given.episode_score(&fallen) + 0.5).abs() < 1e-9);
+        assert!((scaled.episode_score(&fallen) + 0.5 * scaled.speed_scale()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_default_policy_holds_every_target_to_half_the_servo_speed() {
+        let env = QuadrupedConfig::default();
+        let limited = objective(env.clone(), GaitObjectiveSection::default());
+        let robot = QuadrupedRobot::aibo(&env).unwrap();
+        let free = GaitObjective::new(
+            robot,
+            env,
+            GaitPolicySection {
+                target_speed_fraction: 0.0,
+            },
+            GaitObjectiveSection::default(),
+        );
+        // A quick, long-strided trot asks several times the servos' no-load speed.
+        let mut fast = super::super::default_gait(limited.robot());
+        fast[6] = 0.08;
+        fast[10] = 0.16;
+        let demand = |t: &GaitObjective| servo_demand(&t.controller(&fast).unwrap(), t.robot());
+        assert!(demand(&free) > 2.0, "{}", demand(&free));
+        assert!(demand(&limited) <= 0.5 * 1.0001, "{}", demand(&limited));
     }
 
     #[test]
