@@ -199,8 +199,16 @@ fn toml_string(p: &Path) -> String {
 #[test]
 fn bad_gait_input_exits_2_naming_the_key() {
     let dir = scratch("bad");
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["--set", "initial.periodd=0.3"], "initial.periodd"),
+        (
+            &["--set", "policy.target_speed_fraction=-1"],
+            "policy.target_speed_fraction",
+        ),
+        (
+            &["--set", "env.servo.velocity_feedforward=1"],
+            "env.servo.velocity_feedforward",
+        ),
         (
             &["--set", "objective.fall_penalty_m_s=-1"],
             "objective.fall_penalty_m_s",
