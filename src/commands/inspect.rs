@@ -59,20 +59,23 @@ fn named(values: impl IntoIterator<Item = f64>) -> serde_json::Map<String, serde
 fn derive(model: urdf::RobotModel) -> Option<Derived> {
     let robot = QuadrupedRobot::from_model(model, &QuadrupedConfig::default()).ok()?;
     let legs = &robot.legs;
-    let fraction = GaitPolicySection::default().target_speed_fraction;
+    // No limit (a fraction of 0) is an infinite one: `null` in the JSON.
+    let limits = GaitPolicySection::default()
+        .target_speed_limits(&robot.servos)
+        .unwrap_or([f32::INFINITY; 12]);
     let servos = legs
         .legs
         .iter()
         .flat_map(|leg| leg.joints)
-        .zip(&robot.servos)
-        .map(|(j, s)| ServoReport {
+        .zip(robot.servos.iter().zip(limits))
+        .map(|(j, (s, limit))| ServoReport {
             joint: robot.model.joints[j].name.clone(),
             effort_nm: s.effort,
             velocity_rad_s: s.velocity,
             damping_nms: s.damping,
             kp: s.kp,
             kd: s.kd,
-            target_limit_rad_s: fraction * s.velocity,
+            target_limit_rad_s: limit,
         })
         .collect();
     let widen = |a: [f32; 12]| a.map(f64::from);

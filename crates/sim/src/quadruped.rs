@@ -421,8 +421,7 @@ impl QuadrupedEnv {
             let rate = 1.0 / self.config.control_dt();
             for (i, r) in reference.iter_mut().enumerate() {
                 let servo = &self.robot.servos[i];
-                let [lo, hi] = servo.limits;
-                let [now, before] = [targets[i], previous[i]].map(|q| q.max(lo).min(hi));
+                let [now, before] = [targets[i], previous[i]].map(|q| servo.clamp(q));
                 let v = ((now - before) * rate)
                     .max(-servo.velocity)
                     .min(servo.velocity);
@@ -450,8 +449,7 @@ impl QuadrupedEnv {
             };
             let q = link.joint.coords()[3];
             let target = if targets[i].is_finite() {
-                // max/min, not clamp: never panics, whatever the limits.
-                targets[i].max(s.limits[0]).min(s.limits[1])
+                s.clamp(targets[i])
             } else {
                 q
             };

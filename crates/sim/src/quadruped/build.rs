@@ -34,6 +34,14 @@ pub struct Servo {
     pub kd: Real,
 }
 
+impl Servo {
+    /// `q` moved into the position limits (NaN stays NaN).
+    pub fn clamp(&self, q: Real) -> Real {
+        // max/min, not clamp: never panics, whatever the limits.
+        q.max(self.limits[0]).min(self.limits[1])
+    }
+}
+
 /// The joint error at which an `auto` position gain asks for the servo's whole effort, rad.
 pub const AUTO_KP_ERROR_RAD: Real = 0.1;
 

@@ -9,7 +9,7 @@ use kestrel_config::{ConfigFile, ConfigKind, KeyError};
 use kestrel_optim::SearchConfig;
 use kestrel_policies::GAIT_PARAM_NAMES;
 use kestrel_policies::gait::AIBO_LEG_LENGTH_M;
-use kestrel_sim::quadruped::QuadrupedConfig;
+use kestrel_sim::quadruped::{QuadrupedConfig, Servo};
 use serde::{Deserialize, Serialize};
 
 use crate::params::check_initial;
@@ -54,6 +54,12 @@ impl Default for GaitPolicySection {
 }
 
 impl GaitPolicySection {
+    /// Each joint's fastest target speed for `servos` (leg-major), rad/s; `None`: no limit.
+    pub fn target_speed_limits(&self, servos: &[Servo; 12]) -> Option<[f32; 12]> {
+        let fraction = self.target_speed_fraction;
+        (fraction > 0.0).then(|| servos.map(|s| fraction * s.velocity))
+    }
+
     /// Checks the values; keys are relative to `[policy]`.
     pub fn validate(&self) -> Result<(), KeyError> {
         non_negative("target_speed_fraction", self.target_speed_fraction)

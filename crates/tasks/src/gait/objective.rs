@@ -58,9 +58,6 @@ pub struct GaitObjective {
     env: QuadrupedConfig,
     policy: GaitPolicySection,
     objective: GaitObjectiveSection,
-    /// What the objective's speeds are multiplied by for this robot
-    /// (`objective.scale_to_robot`).
-    speed_scale: f64,
     pool: EnvPool<QuadrupedEnv>,
 }
 
@@ -79,13 +76,11 @@ impl GaitObjective {
                     .expect("the config was validated when the robot loaded")
             })
         };
-        let speed_scale = objective.speed_scale(robot.legs.leg_length());
         Self {
             robot,
             env,
             policy,
             objective,
-            speed_scale,
             pool,
         }
     }
@@ -113,12 +108,9 @@ impl GaitObjective {
             *dst = *src as f32;
         }
         let controller = GaitController::new(&self.robot.legs, GaitLocus::from_array(a))?;
-        let fraction = self.policy.target_speed_fraction;
-        Ok(if fraction > 0.0 {
-            let limits = std::array::from_fn(|i| fraction * self.robot.servos[i].velocity);
-            controller.with_target_speed_limits(limits)
-        } else {
-            controller
+        Ok(match self.policy.target_speed_limits(&self.robot.servos) {
+            Some(limits) => controller.with_target_speed_limits(limits),
+            None => controller,
         })
     }
 
@@ -160,7 +152,7 @@ impl GaitObjective {
     /// slip penalties ([`GaitObjectiveSection`]).
     pub fn episode_score(&self, episode: &GaitEpisode) -> f64 {
         let o = &self.objective;
-        let k = self.speed_scale;
+        let k = self.speed_scale();
         match episode {
             GaitEpisode::Ran(m, demand) => {
                 let speed = f64::from(m.distance_m) / f64::from(self.env.episode_s);
@@ -181,7 +173,7 @@ impl GaitObjective {
     /// What the objective's speeds (`objective.*_m_s`) are multiplied by for this robot: the
     /// square root of its leg length over the ERS-210's, or 1 (`objective.scale_to_robot`).
     pub fn speed_scale(&self) -> f64 {
-        self.speed_scale
+        self.objective.speed_scale(self.robot.legs.leg_length())
     }
 
     /// The episode as the search sees it.
