@@ -199,8 +199,16 @@ fn toml_string(p: &Path) -> String {
 #[test]
 fn bad_gait_input_exits_2_naming_the_key() {
     let dir = scratch("bad");
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["--set", "initial.periodd=0.3"], "initial.periodd"),
+        (
+            &["--set", "search.final_step_fraction=0"],
+            "search.final_step_fraction",
+        ),
+        (
+            &["--set", "search.step_decay_start=1"],
+            "search.step_decay_start",
+        ),
         (
             &["--set", "policy.target_speed_fraction=-1"],
             "policy.target_speed_fraction",

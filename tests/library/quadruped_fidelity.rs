@@ -19,12 +19,12 @@ use kestrel_sim::{Observer, Step, run_episode};
 
 const TOLERANCE: f32 = 0.05;
 
-/// The gait `kestrel gait --config configs/gait.toml` learns (search seed 1; 0.496 m/s held
+/// The gait `kestrel gait --config configs/gait.toml` learns (search seed 1; 0.557 m/s held
 /// out): quick steps at the servos' speed limit stress the contacts more than the slow
 /// default gait does.
 const LEARNED_GAIT: [f64; 12] = [
-    0.016135, 0.019154, -0.012514, 0.013541, -0.024688, -0.001911, 0.051126, -0.057979, 0.111361,
-    0.085477, 0.167500, 0.736331,
+    0.017943, 0.016447, -0.010698, 0.010224, -0.028431, 0.009318, 0.058713, -0.043140, 0.115109,
+    0.094586, 0.160045, 0.628177,
 ];
 
 /// configs/gait.toml, as users run it.

@@ -70,6 +70,13 @@ pub struct SearchConfig {
     /// steps are as the step rule makes them.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_step_gain: Option<f64>,
+    /// The step shrinks geometrically over the run, from the step rule's to this fraction
+    /// of it at the last iteration: long steps while far from a good policy, short ones to
+    /// settle in one at the end. Default 1 (a constant step).
+    pub final_step_fraction: f64,
+    /// The fraction of the run, in [0, 1), done before the step starts to shrink (with
+    /// `final_step_fraction` below 1). Default 0.
+    pub step_decay_start: f64,
 }
 
 impl Default for SearchConfig {
@@ -93,6 +100,8 @@ impl Default for SearchConfig {
             selection_episodes: None,
             backtracks: 0,
             first_step_gain: None,
+            final_step_fraction: 1.0,
+            step_decay_start: 0.0,
         }
     }
 }
@@ -131,6 +140,28 @@ impl SearchConfig {
     pub fn perturbations(&self, dim: usize) -> usize {
         self.perturbations
             .unwrap_or_else(|| self.method.default_perturbations(dim))
+    }
+
+    /// The multiplier on the step rule's step at `iteration` (0-based): 1 until the fraction
+    /// `step_decay_start` of the run is done, then `final_step_fraction` raised to the
+    /// fraction of the rest done, `final_step_fraction` at the last iteration.
+    ///
+    /// ```
+    /// use kestrel_optim::SearchConfig;
+    /// let config = SearchConfig { iterations: 3, final_step_fraction: 0.25, ..SearchConfig::default() };
+    /// assert_eq!([0, 1, 2].map(|i| config.step_fraction(i)), [1.0, 0.5, 0.25]);
+    /// let later = SearchConfig { iterations: 5, step_decay_start: 0.5, ..config };
+    /// assert_eq!([0, 1, 2, 3, 4].map(|i| later.step_fraction(i)), [1.0, 1.0, 1.0, 0.5, 0.25]);
+    /// ```
+    pub fn step_fraction(&self, iteration: u64) -> f64 {
+        let last = self.iterations.saturating_sub(1);
+        if last == 0 || self.final_step_fraction == 1.0 {
+            return 1.0;
+        }
+        let done = iteration.min(last) as f64 / last as f64;
+        let shrinking =
+            ((done - self.step_decay_start) / (1.0 - self.step_decay_start)).clamp(0.0, 1.0);
+        self.final_step_fraction.powf(shrinking)
     }
 
     /// Scenarios of the selection set in effect (see
@@ -195,6 +226,18 @@ impl SearchConfig {
         if let Some(gain) = self.first_step_gain {
             positive("first_step_gain", gain)?;
         }
+        let fraction = self.final_step_fraction;
+        check::require(
+            fraction > 0.0 && fraction <= 1.0,
+            "search.final_step_fraction",
+            || format!("must be in (0, 1] (got {fraction})"),
+        )?;
+        let start = self.step_decay_start;
+        check::require(
+            (0.0..1.0).contains(&start),
+            "search.step_decay_start",
+            || format!("must be in [0, 1) (got {start})"),
+        )?;
         Ok(())
     }
 

@@ -246,7 +246,9 @@ impl Search {
         if let (0, Some(gain)) = (iteration, self.config.first_step_gain) {
             self.state.step_scale *= first_step_scale(gain, center, &scaled, &dx);
         }
-        dx.iter_mut().for_each(|d| *d *= self.state.step_scale);
+        // The schedule's multiplier joins the state's (first-step) one for this step only.
+        let step_scale = self.state.step_scale * self.config.step_fraction(iteration);
+        dx.iter_mut().for_each(|d| *d *= step_scale);
         let tried = self.take_step(eval, objective, center, dx);
         counts += tried.counts;
         self.state.theta = tried.theta;
@@ -262,7 +264,7 @@ impl Search {
             terminated: counts.terminated,
             diverged: counts.diverged,
             halvings: tried.halvings,
-            step_scale: self.state.step_scale * 0.5f64.powi(tried.halvings as i32),
+            step_scale: step_scale * 0.5f64.powi(tried.halvings as i32),
         };
         self.history.push(record.clone());
         Ok(record)

@@ -13,7 +13,7 @@ Those figures are from the servo model and gaits of that time (kp 12, kd 0.1, on
 no velocity reference or target speed limit). With today's (derived gains, the velocity
 reference, targets held to half the no-load speed) the 8 s walks at friction 0.85 give: the
 default gait 0.0977 m/s in kestrel, MuJoCo/kestrel 0.983, saturation 5.4% and 3.7%; the
-default config's seed-1 gait (LEARNED_GAIT below) 0.4960 m/s, 0.891, 7.9% and 7.4% (README,
+default config's seed-1 gait (LEARNED_GAIT below) 0.5575 m/s, 0.916, 10.1% and 8.0% (README,
 "Gait"). The tolerances leave a margin around those; the speed bar for the learned gait is
 issue 15's (at least 85% of kestrel's speed).
 """
@@ -40,8 +40,8 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "mujoco_replay.py"
 #: the servos' speed limit much of the time, it stresses the contacts and the servo model.
 LEARNED_GAIT = np.array(
     [
-        0.016135, 0.019154, -0.012514, 0.013541, -0.024688, -0.001911,
-        0.051126, -0.057979, 0.111361, 0.085477, 0.167500, 0.736331,
+        0.017943, 0.016447, -0.010698, 0.010224, -0.028431, 0.009318,
+        0.058713, -0.043140, 0.115109, 0.094586, 0.160045, 0.628177,
     ]
 )  # fmt: skip
 
@@ -56,7 +56,7 @@ HEIGHT_TOLERANCE = 0.02
 #: versions of either engine.
 DEFAULT_SPEED_RATIO = (0.9, 1.1)
 
-#: The learned gait is about 11% slower in MuJoCo: more than the default gait, because its
+#: The learned gait is about 8% slower in MuJoCo: more than the default gait, because its
 #: quick steps leave more of the motion to the contacts, where the engines differ most.
 LEARNED_SPEED_RATIO = (0.85, 1.1)
 

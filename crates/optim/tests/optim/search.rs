@@ -3,7 +3,7 @@
 
 use kestrel_optim::prelude::*;
 use kestrel_optim::testing::{LinearQuadratic, NoisyQuadratic};
-use kestrel_optim::{Finish, is_held_out_seed};
+use kestrel_optim::{Finish, Keep, is_held_out_seed};
 use std::collections::HashSet;
 
 fn quadratic() -> NoisyQuadratic {
@@ -109,6 +109,35 @@ fn every_step_rule_converges() {
             search.state().theta
         );
     }
+}
+
+#[test]
+fn a_shrinking_step_settles_closer_to_the_optimum_than_a_constant_one() {
+    let q = quadratic();
+    let eval = LocalEvaluator::new(2).unwrap();
+    let optimum = [1.0, -1.0, 0.5, 2.0];
+    // Kohl & Stone's normalised step is as long at the optimum as far from it: a long one
+    // reaches the optimum quickly and then circles it at its own length.
+    let gap = |final_step_fraction: f64| {
+        let config = SearchConfig {
+            step_size: Some(6.0),
+            iterations: 60,
+            final_step_fraction,
+            keep: Keep::Last,
+            ..config(Method::KohlStone, Seeding::Common)
+        };
+        let mut search = Search::new(config, quadratic_space(), vec![0.0; 4]).unwrap();
+        search.run(&eval, &q, |_, _| Control::Continue).unwrap();
+        let h = search.history();
+        let (first, last) = (h[0].step_scale, h[59].step_scale);
+        assert!((first - 1.0).abs() < 1e-12 && (last - final_step_fraction).abs() < 1e-12);
+        q.expected_return(&optimum) - q.expected_return(&search.state().theta)
+    };
+    let (constant, shrinking) = (gap(1.0), gap(0.05));
+    assert!(
+        shrinking < 0.25 * constant,
+        "gap to the optimum: constant step {constant}, shrinking {shrinking}"
+    );
 }
 
 fn run_to_json<O: Objective>(
@@ -386,6 +415,30 @@ fn config_keys_defaults_and_errors() {
         zero_eps.validate().unwrap_err().to_string(),
         "key `search.eps` must be > 0 (got 0)"
     );
+    for fraction in [0.0, 1.5, f64::NAN] {
+        let growing = SearchConfig {
+            final_step_fraction: fraction,
+            ..SearchConfig::default()
+        };
+        assert!(
+            growing
+                .validate()
+                .unwrap_err()
+                .to_string()
+                .starts_with("key `search.final_step_fraction` must be in (0, 1]"),
+            "{fraction}"
+        );
+    }
+    for start in [-0.1, 1.0] {
+        let late = SearchConfig {
+            step_decay_start: start,
+            ..SearchConfig::default()
+        };
+        assert_eq!(
+            late.validate().unwrap_err().to_string(),
+            format!("key `search.step_decay_start` must be in [0, 1) (got {start})")
+        );
+    }
     let few = SearchConfig {
         method: Method::Regression,
         perturbations: Some(3),

@@ -121,7 +121,7 @@ impl Default for GaitObjectiveSection {
             saturation_penalty_m_s: 1.0,
             saturation_allowance: 0.13,
             slip_penalty: 1.0,
-            slip_allowance_m_s: 0.04,
+            slip_allowance_m_s: 0.035,
             servo_demand_penalty_m_s: 0.0,
             servo_demand_allowance: 0.7,
             search_episode_s: 3.0,

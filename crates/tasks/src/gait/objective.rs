@@ -292,7 +292,7 @@ mod tests {
             (k - expected).abs() < 1e-6 && (k - 1.011).abs() < 1e-3,
             "{k}"
         );
-        // Within the allowances (13% saturation, 0.04 m/s slip) a gait scores its speed.
+        // Within the allowances (13% saturation, 0.035 m/s slip) a gait scores its speed.
         assert!((t.episode_score(&ran(2.0, false, 0.12)) - 2.0 / s).abs() < 1e-9);
         // Beyond them, 1 m/s per unit of saturation and 1 m/s per m/s of slip; a fall 0.5.
         let saturated = k * (f64::from(0.9f32) - 0.13);
@@ -303,7 +303,7 @@ mod tests {
             foot_slip_m_s: 0.15,
             ..Default::default()
         };
-        let slip = f64::from(0.15f32) - k * 0.04;
+        let slip = f64::from(0.15f32) - k * 0.035;
         let score = t.episode_score(&GaitEpisode::Ran(slipping, 0.5));
         assert!((score - (2.0 / s - slip)).abs() < 1e-9, "{score}");
     }
