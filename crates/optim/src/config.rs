@@ -155,7 +155,7 @@ impl SearchConfig {
     /// ```
     pub fn step_fraction(&self, iteration: u64) -> f64 {
         let last = self.iterations.saturating_sub(1);
-        if last == 0 || self.final_step_fraction == 1.0 {
+        if last == 0 {
             return 1.0;
         }
         let done = iteration.min(last) as f64 / last as f64;
