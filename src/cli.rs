@@ -102,9 +102,16 @@ pub struct EvalArgs {
 /// Arguments of `kestrel inspect`.
 #[derive(Debug, Args)]
 pub struct InspectArgs {
-    /// The URDF file.
-    #[arg(value_name = "ROBOT.urdf")]
-    pub urdf: PathBuf,
+    /// The URDF file (default with --config: its `robot.urdf`).
+    #[arg(value_name = "ROBOT.urdf", required_unless_present = "config")]
+    pub urdf: Option<PathBuf>,
+    /// A gait config: show what `kestrel gait` derives under it (default: under the default
+    /// config).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Override a key of --config by its dotted path; VALUE is parsed as TOML.
+    #[arg(long = "set", value_name = "KEY=VALUE", requires = "config")]
+    pub overrides: Vec<Override>,
     /// Print the report as JSON: {name, links, joints, mass_kg, legs: [{name, joints, foot}],
     /// warnings}.
     #[arg(long)]

@@ -1,14 +1,17 @@
 //! `kestrel inspect ROBOT.urdf`: what the loader made of a URDF, and for a quadruped what
-//! `kestrel gait` derives from it with the default settings (servos and PD gains, the
-//! default gait, the search's scales and bounds).
+//! `kestrel gait` derives from it (servos and PD gains, the initial gait, the search's scales
+//! and bounds), under the default config or `--config` with its `--set`s.
 
-use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus};
-use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
+use kestrel_config::ConfigKind;
+use kestrel_config::file::{ConfigSource, load, peek_kind};
+use kestrel_policies::GAIT_PARAM_NAMES;
 use kestrel_sim::urdf::{self, LoadOptions, RobotReport};
-use kestrel_tasks::gait::{GaitObjectiveSection, GaitPolicySection};
+use kestrel_tasks::Task;
+use kestrel_tasks::gait::{GaitConfig, GaitTask};
 use serde::Serialize;
 
 use crate::cli::InspectArgs;
+use crate::commands::build_task;
 use crate::error::InputError;
 
 /// One leg joint's servo as the simulation runs it.
@@ -24,13 +27,16 @@ struct ServoReport {
     target_limit_rad_s: f32,
 }
 
-/// What the gait task derives from a quadruped's URDF under the default config.
+/// What the gait task derives from a quadruped's URDF under a config.
 #[derive(Debug, Serialize)]
 struct Derived {
+    /// The config: "default config", or the --config file as given.
+    config: String,
     leg_length_m: f32,
     /// What the objective's m/s values are multiplied by (`objective.scale_to_robot`).
     objective_speed_scale: f64,
     servos: Vec<ServoReport>,
+    /// The search's initial gait: the robot's default gait, `[initial]` applied.
     default_gait: serde_json::Map<String, serde_json::Value>,
     scales: serde_json::Map<String, serde_json::Value>,
     lower_bounds: serde_json::Map<String, serde_json::Value>,
@@ -54,16 +60,17 @@ fn named(values: impl IntoIterator<Item = f64>) -> serde_json::Map<String, serde
         .collect()
 }
 
-/// The derivations of `kestrel gait`'s defaults for `model`, if it walks (four legs found and
-/// servos it can use).
-fn derive(model: urdf::RobotModel) -> Option<Derived> {
-    let robot = QuadrupedRobot::from_model(model, &QuadrupedConfig::default()).ok()?;
-    let legs = &robot.legs;
+/// What `task` (the gait task for the inspected robot) derived; `config` names its config.
+fn derive(task: &GaitTask, config: String) -> Derived {
+    let robot = task.robot();
+    let gait = task.config();
     // No limit (a fraction of 0) is an infinite one: `null` in the JSON.
-    let limits = GaitPolicySection::default()
+    let limits = gait
+        .policy
         .target_speed_limits(&robot.servos)
         .unwrap_or([f32::INFINITY; 12]);
-    let servos = legs
+    let servos = robot
+        .legs
         .legs
         .iter()
         .flat_map(|leg| leg.joints)
@@ -78,31 +85,64 @@ fn derive(model: urdf::RobotModel) -> Option<Derived> {
             target_limit_rad_s: limit,
         })
         .collect();
-    let widen = |a: [f32; 12]| a.map(f64::from);
-    let (lower, upper) = GaitLocus::bounds_for(legs);
-    Some(Derived {
-        leg_length_m: legs.leg_length(),
-        objective_speed_scale: GaitObjectiveSection::default().speed_scale(legs.leg_length()),
+    let leg_length = robot.legs.leg_length();
+    let space = task.space();
+    Derived {
+        config,
+        leg_length_m: leg_length,
+        objective_speed_scale: gait.objective.speed_scale(leg_length),
         servos,
-        default_gait: named(widen(GaitLocus::default_for(legs).to_array())),
-        scales: named(GaitLocus::search_scale(f64::from(legs.leg_length()))),
-        lower_bounds: named(widen(lower)),
-        upper_bounds: named(widen(upper)),
-    })
+        default_gait: named(task.initial().iter().copied()),
+        scales: named(space.scale().iter().copied()),
+        lower_bounds: named(space.lower().iter().copied()),
+        upper_bounds: named(space.upper().iter().copied()),
+    }
+}
+
+/// The gait config to derive under, the URDF to inspect, and how to name the config.
+fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, String, Option<ConfigSource>)> {
+    let Some(path) = &args.config else {
+        let urdf = args
+            .urdf
+            .clone()
+            .expect("clap requires ROBOT.urdf without --config");
+        return Ok((GaitConfig::for_robot(urdf), "default config".into(), None));
+    };
+    let kind = peek_kind(path)?;
+    if kind != ConfigKind::Gait {
+        return Err(InputError::new(format!(
+            "{}: key `task` is \"{}\": kestrel inspect derives what a gait config makes of a robot",
+            path.display(),
+            kind.name()
+        ))
+        .into());
+    }
+    let (mut config, source) = load::<GaitConfig>(path, &args.overrides)?;
+    if let Some(urdf) = &args.urdf {
+        config.robot.urdf = urdf.clone();
+    }
+    Ok((config, path.display().to_string(), Some(source)))
 }
 
 /// Runs `kestrel inspect`.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
+    let (config, config_name, source) = gait_config(args)?;
     let options = LoadOptions {
         repair: args.repair,
         recompute_inertia: args.recompute_inertia,
     };
-    let model = urdf::load(&args.urdf, &options).map_err(|e| InputError::new(e.to_string()))?;
+    let model =
+        urdf::load(&config.robot.urdf, &options).map_err(|e| InputError::new(e.to_string()))?;
     let robot = RobotReport::from_model(&model);
-    let derived = if robot.legs.len() == 4 {
-        derive(model)
-    } else {
-        None
+    // What `kestrel gait` would make of it: under a given config its errors are the user's
+    // to see; under the default one a robot it cannot walk just has no derived section.
+    let derived = match (&source, robot.legs.len()) {
+        (Some(source), _) => Some(derive(
+            &build_task::<GaitTask>(config, source)?,
+            config_name,
+        )),
+        (None, 4) => GaitTask::new(config).ok().map(|t| derive(&t, config_name)),
+        (None, _) => None,
     };
     let report = Report { robot, derived };
     if args.json {
@@ -138,8 +178,8 @@ fn print_report(report: &Report) {
 
 fn print_derived(d: &Derived) {
     println!(
-        "derived for kestrel gait (default config), leg length {:.3} m, objective speeds x {:.3}:",
-        d.leg_length_m, d.objective_speed_scale
+        "derived for kestrel gait ({}), leg length {:.3} m, objective speeds x {:.3}:",
+        d.config, d.leg_length_m, d.objective_speed_scale
     );
     println!(
         "  servo                    effort N m  speed rad/s  damping    kp N m/rad  kd N m s/rad  target limit rad/s"
@@ -150,7 +190,7 @@ fn print_derived(d: &Derived) {
             s.joint, s.effort_nm, s.velocity_rad_s, s.damping_nms, s.kp, s.kd, s.target_limit_rad_s
         );
     }
-    println!("  gait parameter           default      scale        lower        upper");
+    println!("  gait parameter           initial      scale        lower        upper");
     for name in GAIT_PARAM_NAMES {
         let show =
             |m: &serde_json::Map<String, serde_json::Value>| m[name].as_f64().unwrap_or(f64::NAN);

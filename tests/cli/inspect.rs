@@ -129,3 +129,62 @@ fn a_missing_file_exits_2() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("no/such/robot.urdf"), "{}", stderr(&o));
 }
+
+#[test]
+fn with_a_config_it_shows_what_that_config_derives() {
+    let derived = |args: &[&str]| {
+        let mut all = vec!["inspect", "--json"];
+        all.extend_from_slice(args);
+        let o = kestrel(&all);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        report["derived"].clone()
+    };
+    // The robot comes from the config's robot.urdf; the shipped config derives what the
+    // defaults do (it asks for the derived gains).
+    let shipped = derived(&["--config", "configs/gait.toml"]);
+    assert_eq!(shipped["config"], "configs/gait.toml");
+    let default = derived(&["assets/aibo.urdf"]);
+    assert_eq!(shipped["servos"], default["servos"]);
+    // A --set reaches the derived values: a given gain wins over the derived one, and
+    // `[initial]` moves the search's start.
+    let set = derived(&[
+        "--config",
+        "configs/gait.toml",
+        "--set",
+        "env.kp=5",
+        "--set",
+        "initial.period=0.4",
+    ]);
+    for servo in set["servos"].as_array().unwrap() {
+        assert_eq!(servo["kp"].as_f64(), Some(5.0), "{servo}");
+    }
+    assert!(set["servos"][0]["kd"].as_f64() < shipped["servos"][0]["kd"].as_f64());
+    assert_eq!(set["default_gait"]["period"].as_f64(), Some(0.4));
+    // A URDF given beside the config is the one inspected.
+    let a1 = corpus().join("unitree_a1.urdf");
+    let other = derived(&["--config", "configs/gait.toml", a1.to_str().unwrap()]);
+    assert!(other["leg_length_m"].as_f64() > Some(0.3), "{other}");
+}
+
+#[test]
+fn config_mistakes_exit_2_naming_the_key() {
+    for (args, expected) in [
+        (
+            &["--config", "configs/gait.toml", "--set", "env.kp=-5"][..],
+            "env.kp",
+        ),
+        (
+            &["--config", "configs/gait.toml", "--set", "env.kpp=5"][..],
+            "kpp",
+        ),
+        (&["--config", "configs/hover.toml"][..], "task"),
+        (&["--set", "env.kp=5", "assets/aibo.urdf"][..], "--config"),
+    ] {
+        let mut all = vec!["inspect"];
+        all.extend_from_slice(args);
+        let o = kestrel(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
+    }
+}
