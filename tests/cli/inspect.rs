@@ -188,3 +188,24 @@ fn config_mistakes_exit_2_naming_the_key() {
         assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn derived_gains_are_the_ones_kestrel_gait_runs_with() {
+    // The ERS-7 file's inertias are placeholders: `kestrel gait` recomputes them
+    // (env.recompute_inertia, on by default) before deriving its gains, whatever the flags
+    // of the report's own loading say.
+    let ers7 = corpus().join("aibo_ers7_dkotfis.urdf");
+    let derived = |flags: &[&str]| {
+        let mut all = vec!["inspect", "--json"];
+        all.extend_from_slice(flags);
+        all.push(ers7.to_str().unwrap());
+        let o = kestrel(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        report["derived"]["servos"].clone()
+    };
+    let plain = derived(&[]);
+    assert_eq!(plain, derived(&["--recompute-inertia"]));
+    let with_gait = derived(&["--config", "configs/gait.toml"]);
+    assert_eq!(plain, with_gait);
+}
