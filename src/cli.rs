@@ -113,14 +113,17 @@ pub struct InspectArgs {
     #[arg(long = "set", value_name = "KEY=VALUE", requires = "config")]
     pub overrides: Vec<Override>,
     /// Print the report as JSON: {name, links, joints, mass_kg, legs: [{name, joints, foot}],
-    /// warnings}.
+    /// warnings, derived (for a quadruped: {config, servos, default_gait, scales, ...}) or
+    /// derived_error}.
     #[arg(long)]
     pub json: bool,
     /// Repair invalid values (non-positive masses, non-physical inertias) with a warning
-    /// instead of refusing the file.
+    /// instead of refusing the file (the loader's report; what `kestrel gait` derives follows
+    /// the config's `env.repair`).
     #[arg(long)]
     pub repair: bool,
-    /// Recompute implausible inertias from the collision geometry.
+    /// Recompute implausible inertias from the collision geometry (the loader's report; what
+    /// `kestrel gait` derives follows the config's `env.recompute_inertia`, on by default).
     #[arg(long)]
     pub recompute_inertia: bool,
 }

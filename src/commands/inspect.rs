@@ -11,7 +11,7 @@ use kestrel_tasks::gait::{GaitConfig, GaitTask};
 use serde::Serialize;
 
 use crate::cli::InspectArgs;
-use crate::commands::build_task;
+use crate::commands::{build_task, check_input_files};
 use crate::error::InputError;
 
 /// One leg joint's servo as the simulation runs it.
@@ -23,7 +23,7 @@ struct ServoReport {
     damping_nms: f32,
     kp: f32,
     kd: f32,
-    /// The fastest the default gait moves this joint's target (`policy.target_speed_fraction`).
+    /// The fastest the gait moves this joint's target (`policy.target_speed_fraction`).
     target_limit_rad_s: f32,
 }
 
@@ -36,7 +36,8 @@ struct Derived {
     /// What the objective's m/s values are multiplied by (`objective.scale_to_robot`).
     objective_speed_scale: f64,
     servos: Vec<ServoReport>,
-    /// The search's initial gait: the robot's default gait, `[initial]` applied.
+    /// The search's initial gait: the robot's default gait, `[initial]` applied, clamped
+    /// into the search bounds.
     default_gait: serde_json::Map<String, serde_json::Value>,
     scales: serde_json::Map<String, serde_json::Value>,
     lower_bounds: serde_json::Map<String, serde_json::Value>,
@@ -50,6 +51,9 @@ struct Report {
     robot: RobotReport,
     #[serde(skip_serializing_if = "Option::is_none")]
     derived: Option<Derived>,
+    /// Why there is no `derived` for a quadruped: what `kestrel gait` says of it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    derived_error: Option<String>,
 }
 
 fn named(values: impl IntoIterator<Item = f64>) -> serde_json::Map<String, serde_json::Value> {
@@ -118,8 +122,9 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, String, Option
         .into());
     }
     let (mut config, source) = load::<GaitConfig>(path, &args.overrides)?;
-    if let Some(urdf) = &args.urdf {
-        config.robot.urdf = urdf.clone();
+    match &args.urdf {
+        Some(urdf) => config.robot.urdf = urdf.clone(),
+        None => check_input_files(&config, &source)?,
     }
     Ok((config, path.display().to_string(), Some(source)))
 }
@@ -127,24 +132,38 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, String, Option
 /// Runs `kestrel inspect`.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
     let (config, config_name, source) = gait_config(args)?;
+    // The report loads as the flags say, and as the config does where one is given.
+    let given = source.is_some();
     let options = LoadOptions {
-        repair: args.repair,
-        recompute_inertia: args.recompute_inertia,
+        repair: args.repair || (given && config.env.repair),
+        recompute_inertia: args.recompute_inertia || (given && config.env.recompute_inertia),
     };
     let model =
         urdf::load(&config.robot.urdf, &options).map_err(|e| InputError::new(e.to_string()))?;
     let robot = RobotReport::from_model(&model);
-    // What `kestrel gait` would make of it: under a given config its errors are the user's
-    // to see; under the default one a robot it cannot walk just has no derived section.
-    let derived = match (&source, robot.legs.len()) {
-        (Some(source), _) => Some(derive(
-            &build_task::<GaitTask>(config, source)?,
-            config_name,
-        )),
-        (None, 4) => GaitTask::new(config).ok().map(|t| derive(&t, config_name)),
-        (None, _) => None,
+    // What `kestrel gait` would make of it: under a given config its refusal is an error;
+    // under the default one it is reported beside the loader's findings.
+    let mut report = Report {
+        robot,
+        derived: None,
+        derived_error: None,
     };
-    let report = Report { robot, derived };
+    match (&source, report.robot.legs.len()) {
+        (Some(source), _) => {
+            report.derived = Some(derive(
+                &build_task::<GaitTask>(config, source)?,
+                config_name,
+            ));
+        }
+        (None, 4) => match GaitTask::new(config) {
+            Ok(task) => report.derived = Some(derive(&task, config_name)),
+            Err(e) => {
+                report.derived_error =
+                    Some(format!("kestrel gait ({config_name}) refuses it: {e}"));
+            }
+        },
+        (None, _) => {}
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -170,6 +189,9 @@ fn print_report(report: &Report) {
     }
     if let Some(d) = &report.derived {
         print_derived(d);
+    }
+    if let Some(e) = &report.derived_error {
+        println!("derived: none: {e}");
     }
     for w in &r.warnings {
         println!("warning: {w}");

@@ -14,7 +14,7 @@ pub mod search;
 
 use std::sync::Arc;
 
-use kestrel_config::ConfigSource;
+use kestrel_config::{ConfigFile, ConfigSource};
 use kestrel_tasks::{Task, TaskError};
 
 use crate::cli::Command;
@@ -57,6 +57,28 @@ pub fn thread_pool(threads: Option<u16>) -> anyhow::Result<Arc<rayon::ThreadPool
         .build()
         .map_err(|e| anyhow::anyhow!("cannot start {n} worker threads: {e}"))?;
     Ok(Arc::new(pool))
+}
+
+/// Checks that every file `config` names exists; the error points at the key naming it.
+pub fn check_input_files<C: ConfigFile>(
+    config: &C,
+    source: &ConfigSource,
+) -> Result<(), InputError> {
+    for (key, file) in config.input_files() {
+        if !file.is_file() {
+            return Err(source
+                .error(
+                    &key,
+                    format!(
+                        "names {}, which is not a file (a relative path in a config file is \
+                         relative to that file; given with --set, to the current directory)",
+                        file.display()
+                    ),
+                )
+                .into());
+        }
+    }
+    Ok(())
 }
 
 /// The task for `config`, its config errors located in the config's `source`.

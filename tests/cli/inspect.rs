@@ -1,7 +1,7 @@
 //! `kestrel inspect` as a user runs it: the real binary on the project's Aibo and on every
 //! file of the shared URDF corpus (`../shared/urdf-corpus`, beside the repository).
 
-use crate::common::{kestrel, stderr};
+use crate::common::{kestrel, scratch, stderr};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -17,7 +17,14 @@ fn corpus() -> PathBuf {
 }
 
 fn inspect_json(path: &Path) -> (Output, Option<serde_json::Value>) {
-    let o = kestrel(&["inspect", "--json", path.to_str().unwrap()]);
+    inspect_json_with(path, &[])
+}
+
+fn inspect_json_with(path: &Path, flags: &[&str]) -> (Output, Option<serde_json::Value>) {
+    let mut args = vec!["inspect", "--json"];
+    args.extend_from_slice(flags);
+    args.push(path.to_str().unwrap());
+    let o = kestrel(&args);
     let json = serde_json::from_slice(&o.stdout).ok();
     (o, json)
 }
@@ -159,12 +166,25 @@ fn with_a_config_it_shows_what_that_config_derives() {
     for servo in set["servos"].as_array().unwrap() {
         assert_eq!(servo["kp"].as_f64(), Some(5.0), "{servo}");
     }
-    assert!(set["servos"][0]["kd"].as_f64() < shipped["servos"][0]["kd"].as_f64());
+    let kd = |d: &serde_json::Value| d["servos"][0]["kd"].as_f64().unwrap();
+    assert!(kd(&set) < kd(&shipped), "{set}");
     assert_eq!(set["default_gait"]["period"].as_f64(), Some(0.4));
-    // A URDF given beside the config is the one inspected.
-    let a1 = corpus().join("unitree_a1.urdf");
-    let other = derived(&["--config", "configs/gait.toml", a1.to_str().unwrap()]);
-    assert!(other["leg_length_m"].as_f64() > Some(0.3), "{other}");
+    // A URDF given beside the config is the one inspected, relative to the current directory
+    // (not to the config's); so is one given as --set robot.urdf.
+    let industrial = "assets/industrial_quadruped.urdf";
+    let leg = |d: &serde_json::Value| d["leg_length_m"].as_f64().unwrap();
+    let beside = derived(&["--config", "configs/gait.toml", industrial]);
+    assert!(leg(&beside) > 0.3, "{beside}");
+    let set_urdf = format!("robot.urdf={industrial}");
+    let by_set = derived(&["--config", "configs/gait.toml", "--set", &set_urdf]);
+    assert_eq!(leg(&by_set), leg(&beside));
+    // The text report names the config.
+    let o = kestrel(&["inspect", "--config", "configs/gait.toml"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("derived for kestrel gait (configs/gait.toml)"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -178,8 +198,21 @@ fn config_mistakes_exit_2_naming_the_key() {
             &["--config", "configs/gait.toml", "--set", "env.kpp=5"][..],
             "kpp",
         ),
-        (&["--config", "configs/hover.toml"][..], "task"),
+        (
+            &["--config", "configs/hover.toml"][..],
+            "kestrel inspect derives",
+        ),
         (&["--set", "env.kp=5", "assets/aibo.urdf"][..], "--config"),
+        (&["--config", "no/such/gait.toml"][..], "no/such/gait.toml"),
+        (
+            &[
+                "--config",
+                "configs/gait.toml",
+                "--set",
+                "robot.urdf=no/such.urdf",
+            ][..],
+            "robot.urdf",
+        ),
     ] {
         let mut all = vec!["inspect"];
         all.extend_from_slice(args);
@@ -208,4 +241,39 @@ fn derived_gains_are_the_ones_kestrel_gait_runs_with() {
     assert_eq!(plain, derived(&["--recompute-inertia"]));
     let with_gait = derived(&["--config", "configs/gait.toml"]);
     assert_eq!(plain, with_gait);
+}
+
+#[test]
+fn a_robot_gait_cannot_walk_has_no_derived_section_or_says_why() {
+    // Not a quadruped: the loader's report alone without a config; an error with one.
+    let quadrotor = corpus().join("crazyflie_cf2x.urdf");
+    let (o, json) = inspect_json(&quadrotor);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json.unwrap();
+    assert!(report.get("derived").is_none(), "{report}");
+    let o = kestrel(&[
+        "inspect",
+        "--config",
+        "configs/gait.toml",
+        quadrotor.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("crazyflie_cf2x.urdf"), "{}", stderr(&o));
+    // A quadruped the gait refuses (a negative link mass, loaded here with --repair): the
+    // report says why there is nothing derived.
+    let broken = scratch("inspect-broken").with_extension("urdf");
+    let aibo = std::fs::read_to_string("assets/aibo.urdf").unwrap();
+    let torso = "<mass value=\"0.8\"/>";
+    assert!(aibo.contains(torso));
+    std::fs::write(&broken, aibo.replacen(torso, "<mass value=\"-0.8\"/>", 1)).unwrap();
+    let (o, json) = inspect_json_with(&broken, &["--repair"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json.unwrap();
+    assert!(report.get("derived").is_none(), "{report}");
+    let why = report["derived_error"].as_str().unwrap();
+    assert!(
+        why.contains("kestrel gait (default config) refuses it"),
+        "{why}"
+    );
+    std::fs::remove_file(&broken).ok();
 }

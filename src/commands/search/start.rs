@@ -12,7 +12,7 @@ use super::recorder::Recorder;
 use super::{CliTask, check_iterations};
 use crate::checkpoint::{Checkpoint, InputFile, config_table, first_difference};
 use crate::cli::SearchArgs;
-use crate::commands::build_task;
+use crate::commands::{build_task, check_input_files};
 use crate::error::InputError;
 use crate::run_dir::{self, DirState};
 
@@ -103,20 +103,9 @@ fn fingerprint_inputs<C: ConfigFile>(
     config: &C,
     source: &ConfigSource,
 ) -> Result<Vec<InputFile>, InputError> {
+    check_input_files(config, source)?;
     let mut inputs = Vec::new();
     for (key, file) in config.input_files() {
-        if !file.is_file() {
-            return Err(source
-                .error(
-                    &key,
-                    format!(
-                        "names {}, which is not a file (a relative path in a config file is \
-                         relative to that file; given with --set, to the current directory)",
-                        file.display()
-                    ),
-                )
-                .into());
-        }
         let input = InputFile::read(&key, &file).map_err(|e| {
             source.error(
                 &key,
