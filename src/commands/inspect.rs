@@ -6,8 +6,8 @@ use kestrel_config::ConfigKind;
 use kestrel_config::file::{ConfigSource, load, peek_kind};
 use kestrel_policies::GAIT_PARAM_NAMES;
 use kestrel_sim::urdf::{self, LoadOptions, RobotReport};
-use kestrel_tasks::Task;
 use kestrel_tasks::gait::{GaitConfig, GaitTask};
+use kestrel_tasks::{Task, TaskError};
 use serde::Serialize;
 
 use crate::cli::InspectArgs;
@@ -129,6 +129,23 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, String, Option
     Ok((config, path.display().to_string(), Some(source)))
 }
 
+/// The gait task under a given config. A robot it cannot walk is reported as the file it is:
+/// when it was given on the command line, the config's `robot.urdf` key is not to blame.
+fn task_under(
+    config: GaitConfig,
+    source: &ConfigSource,
+    urdf_given: bool,
+) -> Result<GaitTask, InputError> {
+    if !urdf_given {
+        return build_task(config, source);
+    }
+    GaitTask::new(config).map_err(|e| match e {
+        TaskError::Robot { source: why, .. } => InputError::new(why.to_string()),
+        TaskError::Config(e) => source.locate(e).into(),
+        other => InputError::new(other.to_string()),
+    })
+}
+
 /// Runs `kestrel inspect`.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
     let (config, config_name, source) = gait_config(args)?;
@@ -150,10 +167,8 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
     };
     match (&source, report.robot.legs.len()) {
         (Some(source), _) => {
-            report.derived = Some(derive(
-                &build_task::<GaitTask>(config, source)?,
-                config_name,
-            ));
+            let task = task_under(config, source, args.urdf.is_some())?;
+            report.derived = Some(derive(&task, config_name));
         }
         (None, 4) => match GaitTask::new(config) {
             Ok(task) => report.derived = Some(derive(&task, config_name)),

@@ -259,6 +259,8 @@ fn a_robot_gait_cannot_walk_has_no_derived_section_or_says_why() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("crazyflie_cf2x.urdf"), "{}", stderr(&o));
+    // Given on the command line, the file is not blamed on the config's robot.urdf key.
+    assert!(!stderr(&o).contains("robot.urdf"), "{}", stderr(&o));
     // A quadruped the gait refuses (a negative link mass, loaded here with --repair): the
     // report says why there is nothing derived.
     let broken = scratch("inspect-broken").with_extension("urdf");
