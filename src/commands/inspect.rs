@@ -11,7 +11,7 @@ use kestrel_tasks::{Task, TaskError};
 use serde::Serialize;
 
 use crate::cli::InspectArgs;
-use crate::commands::{build_task, check_input_files};
+use crate::commands::{check_input_files, task_error};
 use crate::error::InputError;
 
 /// One leg joint's servo as the simulation runs it.
@@ -103,14 +103,15 @@ fn derive(task: &GaitTask, config: String) -> Derived {
     }
 }
 
-/// The gait config to derive under, the URDF to inspect, and how to name the config.
-fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, String, Option<ConfigSource>)> {
+/// The gait config to derive under (its `robot.urdf` the URDF to inspect), and its source
+/// where it was given.
+fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigSource>)> {
     let Some(path) = &args.config else {
         let urdf = args
             .urdf
             .clone()
             .expect("clap requires ROBOT.urdf without --config");
-        return Ok((GaitConfig::for_robot(urdf), "default config".into(), None));
+        return Ok((GaitConfig::for_robot(urdf), None));
     };
     let kind = peek_kind(path)?;
     if kind != ConfigKind::Gait {
@@ -126,7 +127,7 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, String, Option
         Some(urdf) => config.robot.urdf = urdf.clone(),
         None => check_input_files(&config, &source)?,
     }
-    Ok((config, path.display().to_string(), Some(source)))
+    Ok((config, Some(source)))
 }
 
 /// The gait task under a given config. A robot it cannot walk is reported as the file it is:
@@ -136,19 +137,19 @@ fn task_under(
     source: &ConfigSource,
     urdf_given: bool,
 ) -> Result<GaitTask, InputError> {
-    if !urdf_given {
-        return build_task(config, source);
-    }
     GaitTask::new(config).map_err(|e| match e {
-        TaskError::Robot { source: why, .. } => InputError::new(why.to_string()),
-        TaskError::Config(e) => source.locate(e).into(),
-        other => InputError::new(other.to_string()),
+        TaskError::Robot { source: why, .. } if urdf_given => InputError::new(why.to_string()),
+        other => task_error(other, source),
     })
 }
 
 /// Runs `kestrel inspect`.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
-    let (config, config_name, source) = gait_config(args)?;
+    let (config, source) = gait_config(args)?;
+    let config_name = source.as_ref().map_or_else(
+        || "default config".into(),
+        |s| s.path().display().to_string(),
+    );
     // The report loads as the flags say, and as the config does where one is given.
     let given = source.is_some();
     let options = LoadOptions {

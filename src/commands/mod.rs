@@ -83,8 +83,13 @@ pub fn check_input_files<C: ConfigFile>(
 
 /// The task for `config`, its config errors located in the config's `source`.
 pub fn build_task<T: Task>(config: T::Config, source: &ConfigSource) -> Result<T, InputError> {
-    T::new(config).map_err(|e| match e {
+    T::new(config).map_err(|e| task_error(e, source))
+}
+
+/// A task's refusal as the user sees it: a config error located in `source`.
+pub fn task_error(e: TaskError, source: &ConfigSource) -> InputError {
+    match e {
         TaskError::Config(e) => source.locate(e).into(),
         other => InputError::new(other.to_string()),
-    })
+    }
 }

@@ -21,10 +21,16 @@ fn inspect_json(path: &Path) -> (Output, Option<serde_json::Value>) {
 }
 
 fn inspect_json_with(path: &Path, flags: &[&str]) -> (Output, Option<serde_json::Value>) {
-    let mut args = vec!["inspect", "--json"];
-    args.extend_from_slice(flags);
+    let mut args = flags.to_vec();
     args.push(path.to_str().unwrap());
-    let o = kestrel(&args);
+    inspect_json_args(&args)
+}
+
+/// `kestrel inspect --json ARGS...`: the run and its report, if stdout is JSON.
+fn inspect_json_args(args: &[&str]) -> (Output, Option<serde_json::Value>) {
+    let mut all = vec!["inspect", "--json"];
+    all.extend_from_slice(args);
+    let o = kestrel(&all);
     let json = serde_json::from_slice(&o.stdout).ok();
     (o, json)
 }
@@ -140,12 +146,9 @@ fn a_missing_file_exits_2() {
 #[test]
 fn with_a_config_it_shows_what_that_config_derives() {
     let derived = |args: &[&str]| {
-        let mut all = vec!["inspect", "--json"];
-        all.extend_from_slice(args);
-        let o = kestrel(&all);
+        let (o, json) = inspect_json_args(args);
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-        let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        report["derived"].clone()
+        json.expect("stdout is JSON")["derived"].clone()
     };
     // The robot comes from the config's robot.urdf; the shipped config derives what the
     // defaults do (it asks for the derived gains).
@@ -229,13 +232,9 @@ fn derived_gains_are_the_ones_kestrel_gait_runs_with() {
     // of the report's own loading say.
     let ers7 = corpus().join("aibo_ers7_dkotfis.urdf");
     let derived = |flags: &[&str]| {
-        let mut all = vec!["inspect", "--json"];
-        all.extend_from_slice(flags);
-        all.push(ers7.to_str().unwrap());
-        let o = kestrel(&all);
+        let (o, json) = inspect_json_with(&ers7, flags);
         assert!(o.status.success(), "{}", stderr(&o));
-        let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        report["derived"]["servos"].clone()
+        json.expect("stdout is JSON")["derived"]["servos"].clone()
     };
     let plain = derived(&[]);
     assert_eq!(plain, derived(&["--recompute-inertia"]));
