@@ -4,5 +4,6 @@
 mod episode_length;
 mod hover_physics;
 mod quadruped_fidelity;
+mod rapier_patch;
 mod readme_example;
 mod time_to_gait;
