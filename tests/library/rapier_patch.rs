@@ -121,15 +121,22 @@ fn patched_rapier_steps_quadrupeds_to_upstream_bits() {
             0x568a_24d7_2030_6067,
         ),
     ];
-    let mut wrong = Vec::new();
-    for (what, urdf, params, terrain, upstream) in cases {
-        let measured = episode_digest(urdf, params, terrain);
-        if measured != upstream {
-            wrong.push(format!(
-                "{what}: {measured:#018x}, upstream {upstream:#018x}"
-            ));
-        }
-    }
+    let measured = cases.map(|(what, urdf, params, terrain, upstream)| {
+        (what, episode_digest(urdf, params, terrain), upstream)
+    });
+    assert_upstream_bits(&measured);
+}
+
+/// Each case's (name, measured digest, upstream digest): every mismatch is listed with the
+/// digest measured (the value to record, PATCHES.md).
+fn assert_upstream_bits(cases: &[(&str, u64, u64)]) {
+    let wrong: Vec<String> = cases
+        .iter()
+        .filter(|(_, measured, upstream)| measured != upstream)
+        .map(|(what, measured, upstream)| {
+            format!("{what}: {measured:#018x}, upstream {upstream:#018x}")
+        })
+        .collect();
     assert!(
         wrong.is_empty(),
         "not upstream rapier's bits:\n{}",
@@ -381,16 +388,5 @@ fn patched_rapier_steps_other_multibodies_to_upstream_bits() {
             0xd785_6c29_d506_fb00,
         ),
     ];
-    let wrong: Vec<String> = cases
-        .iter()
-        .filter(|(_, measured, upstream)| measured != upstream)
-        .map(|(what, measured, upstream)| {
-            format!("{what}: {measured:#018x}, upstream {upstream:#018x}")
-        })
-        .collect();
-    assert!(
-        wrong.is_empty(),
-        "not upstream rapier's bits:\n{}",
-        wrong.join("\n")
-    );
+    assert_upstream_bits(&cases);
 }
