@@ -299,8 +299,8 @@ mod tests {
 
     #[test]
     fn round_trips_every_bit() {
-        let dir = std::env::temp_dir().join(format!("kestrel-ckpt-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let c = sample();
         c.write(&dir).unwrap();
         let back = Checkpoint::read(&dir, "hover").unwrap();
@@ -322,13 +322,12 @@ mod tests {
         assert_eq!(back.history[0].step_scale, 0.25);
         let err = Checkpoint::read(&dir, "gait").unwrap_err();
         assert!(err.message().contains("kestrel hover --resume"), "{err}");
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
     fn damaged_checkpoints_are_input_errors() {
-        let dir = std::env::temp_dir().join(format!("kestrel-ckpt-bad-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let path = dir.join(CHECKPOINT);
         assert!(Checkpoint::read(&dir, "hover").is_err());
         std::fs::write(&path, "format = 1\ntask = [").unwrap();
@@ -341,7 +340,6 @@ mod tests {
         c.write(&dir).unwrap();
         let err = Checkpoint::read(&dir, "hover").unwrap_err();
         assert!(err.message().contains("damaged"), "{err}");
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]

@@ -288,8 +288,8 @@ mod tests {
 
     #[test]
     fn params_round_trip_exactly() {
-        let dir = std::env::temp_dir().join(format!("kestrel-params-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let path = dir.join("params.toml");
         let params = NamedParams {
             names: &["a", "b", "c", "d"],
@@ -307,13 +307,12 @@ mod tests {
             values: &[f64::NAN],
         };
         assert!(params_toml("hover", nan).is_err());
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
     fn force_clears_only_run_files() {
-        let dir = std::env::temp_dir().join(format!("kestrel-prepare-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         std::fs::write(dir.join(CHECKPOINT), "x").unwrap();
         std::fs::write(dir.join(GAIT_PLOT), "<svg/>").unwrap();
         std::fs::write(dir.join(REPLAY), "<html/>").unwrap();
@@ -333,6 +332,5 @@ mod tests {
         assert_eq!(state(&dir), DirState::Empty);
         assert!(!dir.join(GAIT_PLOT).exists() && !dir.join(REPLAY).exists());
         assert!(dir.join("notes.txt").exists());
-        std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -1,7 +1,7 @@
-//! Helpers the CLI integration tests share: run the real binary, scratch directories, and
-//! reading what a run wrote.
+//! Helpers the CLI integration tests share: run the real binary and read what a run wrote.
+//! (Each test writes into a `tempfile::tempdir()` of its own: see `main.rs`.)
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// A `Command` for the kestrel binary, set to run from the workspace root, for tests that
@@ -18,15 +18,6 @@ pub fn kestrel(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("the kestrel binary runs")
-}
-
-/// A fresh (removed if present) temporary directory path unique to this test process. Each
-/// test file is its own process, so files never collide; `name` must differ between the tests
-/// of one file.
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kestrel-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 /// The command's standard error as text.

@@ -2,21 +2,27 @@
 //! naming the file (or `--set`), the key with line and column where the file has it, and what
 //! was expected; never panic, never leave a run directory behind.
 
-use crate::common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, stderr};
 
 use std::path::Path;
 
-/// Runs `kestrel hover` on a config with `body` (and `extra` arguments) in a scratch
-/// directory; asserts exit code 2, a one-message error with each of `expected`, no panic and
-/// no run directory. Returns the message.
+/// Runs `kestrel hover` on a config with `body` (and `extra` arguments) in a temporary
+/// directory of its own; asserts exit code 2, a one-message error with each of `expected`, no
+/// panic and no run directory. Returns the message.
 fn refused(name: &str, body: &str, extra: &[&str], expected: &[&str]) -> String {
-    let dir = scratch(name);
+    refused_by("hover", name, body, extra, expected)
+}
+
+/// [`refused`] for the search command `command` (`hover` or `gait`).
+fn refused_by(command: &str, name: &str, body: &str, extra: &[&str], expected: &[&str]) -> String {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join(name);
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("c.toml");
     std::fs::write(&config, body).unwrap();
     let out = dir.join("run");
     let mut args = vec![
-        "hover",
+        command,
         "--config",
         config.to_str().unwrap(),
         "--out",
@@ -38,7 +44,6 @@ fn refused(name: &str, body: &str, extra: &[&str], expected: &[&str]) -> String 
         assert!(msg.contains(e), "{name}: expected {e:?} in: {msg}");
     }
     assert!(!out.exists(), "{name}: bad input left a run directory");
-    std::fs::remove_dir_all(dir).unwrap();
     msg
 }
 
@@ -231,7 +236,8 @@ fn missing_urdf_is_located_and_named() {
 
 #[test]
 fn malformed_urdf_names_the_file_and_key() {
-    let dir = scratch("urdf-bad-file");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("urdf-bad-file");
     std::fs::create_dir_all(&dir).unwrap();
     let urdf = dir.join("broken.urdf");
     std::fs::write(&urdf, "<robot name=\"x\"><link name=").unwrap();
@@ -242,7 +248,6 @@ fn malformed_urdf_names_the_file_and_key() {
         &["--set", &set],
         &["broken.urdf", "robot.urdf"],
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -274,20 +279,31 @@ fn missing_or_wrong_task_is_refused() {
 
 #[test]
 fn unusable_method_is_refused_before_the_run_starts() {
-    // lr-action needs an exploring objective (policy noise on the actions); until the hover
-    // task is one, the search must not start and fail later.
-    if Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("configs/hover-lr-action.toml")
-        .exists()
-    {
-        return;
-    }
-    refused(
+    // lr-action needs an objective that explores with a Gaussian policy (noise on the
+    // actions). The gait's does not, so a gait search with it must be refused before anything
+    // runs or is written, whether the method comes from the file or from --set.
+    let expected = [
+        "search.method",
         "lr-action",
-        HOVER,
-        &["--set", "search.method=\"lr-action\""],
-        &["--set", "search.method", "lr-action"],
+        "gait does not yet",
+        "kohl-stone",
+    ];
+    let message = refused_by(
+        "gait",
+        "lr-action-file",
+        "task = \"gait\"\n[search]\nmethod = \"lr-action\"\n",
+        &[],
+        &expected,
     );
+    assert!(message.contains("c.toml:3:"), "{message}");
+    let message = refused_by(
+        "gait",
+        "lr-action-set",
+        "task = \"gait\"\n",
+        &["--set", "search.method=\"lr-action\""],
+        &expected,
+    );
+    assert!(message.contains("--set"), "{message}");
 }
 
 #[test]
@@ -322,7 +338,8 @@ fn malformed_command_lines_exit_2() {
 
 #[test]
 fn eval_refuses_unusable_parameter_files() {
-    let dir = scratch("eval-params");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("eval-params");
     std::fs::create_dir_all(&dir).unwrap();
     let params = dir.join("params.toml");
     let mut nan_params = String::from("task = \"hover\"\n[params]\n");
@@ -357,5 +374,4 @@ fn eval_refuses_unusable_parameter_files() {
             "{name}: {msg}"
         );
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }

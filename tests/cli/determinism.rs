@@ -2,7 +2,7 @@
 //! run on another thread count write byte-identical params.toml and history (less the
 //! wall-clock column), and the same summary numbers.
 
-use crate::common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, stderr, summary};
 
 use std::path::Path;
 
@@ -61,7 +61,9 @@ fn fingerprint(dir: &Path) -> (Vec<u8>, Vec<String>, Vec<String>) {
 }
 
 fn check(method: &str, config: &str) {
-    let dirs = [1u16, 2, 2].map(|t| (t, scratch(&format!("{method}-{t}-{}", rand_tag()))));
+    let tmp = tempfile::tempdir().unwrap();
+    let dirs = [(1u16, "one"), (2, "two"), (2, "two-again")]
+        .map(|(threads, name)| (threads, tmp.path().join(name)));
     for (threads, dir) in &dirs {
         run(method, *threads, dir, config);
     }
@@ -77,16 +79,6 @@ fn check(method: &str, config: &str) {
         s["initial"]["params"], s["final"]["params"],
         "{method}: no step taken"
     );
-    for (_, dir) in dirs {
-        std::fs::remove_dir_all(dir).unwrap();
-    }
-}
-
-/// Distinguishes the three directories of one method.
-fn rand_tag() -> u32 {
-    use std::sync::atomic::{AtomicU32, Ordering};
-    static NEXT: AtomicU32 = AtomicU32::new(0);
-    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 #[test]

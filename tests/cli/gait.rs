@@ -2,7 +2,7 @@
 //! files. Runs are cut short with `--set` (few iterations, short episodes) so the whole file
 //! takes well under a minute of rollouts.
 
-use crate::common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, stderr, summary};
 
 use std::path::Path;
 use std::process::Output;
@@ -57,7 +57,8 @@ const EVAL_KEYS: [&str; 9] = [
 
 #[test]
 fn gait_writes_the_run_directory_and_eval_reproduces_it() {
-    let dir = scratch("run");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
     let o = short_gait(&dir, "2", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     for file in [
@@ -131,12 +132,12 @@ fn gait_writes_the_run_directory_and_eval_reproduces_it() {
         params.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn one_and_two_threads_give_byte_identical_params() {
-    let (one, two) = (scratch("t1"), scratch("t2"));
+    let tmp = tempfile::tempdir().unwrap();
+    let (one, two) = (tmp.path().join("t1"), tmp.path().join("t2"));
     let a = short_gait(&one, "1", &[]);
     let b = short_gait(&two, "2", &[]);
     assert!(
@@ -154,18 +155,17 @@ fn one_and_two_threads_give_byte_identical_params() {
         assert_eq!(sa["eval"][key], sb["eval"][key], "eval.{key}");
     }
     assert_eq!(sa["final"]["objective"], sb["final"]["objective"]);
-    std::fs::remove_dir_all(one).unwrap();
-    std::fs::remove_dir_all(two).unwrap();
 }
 
 /// The third-party ERS-7 walks with the default gait scaled to its legs, through the whole
 /// command.
 #[test]
 fn the_ers7_walks_forward_without_falling() {
-    let urdf =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus/aibo_ers7_dkotfis.urdf");
-    assert!(urdf.is_file(), "{}: missing", urdf.display());
-    let dir = scratch("ers7");
+    let Some(urdf) = kestrel_test_data::file("urdf-corpus/aibo_ers7_dkotfis.urdf") else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ers7");
     let set = format!("robot.urdf={}", toml_string(&urdf));
     let o = short_gait(
         &dir,
@@ -188,7 +188,6 @@ fn the_ers7_walks_forward_without_falling() {
     assert_eq!(eval["initial_falls"], 0, "{eval}");
     assert_eq!(eval["falls"], 0, "{eval}");
     assert_eq!(eval["robust_falls"], 0, "{eval}");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// A path as a TOML string value (`--set` parses values as TOML).
@@ -198,7 +197,8 @@ fn toml_string(p: &Path) -> String {
 
 #[test]
 fn bad_gait_input_exits_2_naming_the_key() {
-    let dir = scratch("bad");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("bad");
     let cases: [(&[&str], &str); 9] = [
         (&["--set", "initial.periodd=0.3"], "initial.periodd"),
         (
@@ -235,12 +235,10 @@ fn bad_gait_input_exits_2_naming_the_key() {
         assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
         assert!(!dir.join("summary.json").exists());
     }
-    // A URDF that is not a quadruped is refused as such.
-    let pr2 =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus/pr2_gripper_mimic.urdf");
-    let set = format!("robot.urdf={}", toml_string(&pr2));
+    // A URDF that is not a quadruped (the project's helicopter) is refused as such.
+    let helicopter = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/helicopter.urdf");
+    let set = format!("robot.urdf={}", toml_string(&helicopter));
     let o = short_gait(&dir, "1", &["--set", &set]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("quadruped"), "{}", stderr(&o));
-    let _ = std::fs::remove_dir_all(dir);
 }

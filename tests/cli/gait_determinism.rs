@@ -1,7 +1,7 @@
 //! A gait run is a pure function of its config: for every estimator the gait task takes, a
 //! run on 1 thread and one on 2 write byte-identical params.toml and the same summary numbers.
 
-use crate::common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, stderr, summary};
 
 use std::path::{Path, PathBuf};
 
@@ -58,10 +58,11 @@ fn gait_runs_are_bit_identical_on_one_and_two_threads_for_every_estimator() {
         "regression",
         "lr-parameter",
     ] {
+        let tmp = tempfile::tempdir().unwrap();
         let dirs: Vec<PathBuf> = [1u16, 2]
             .iter()
             .map(|t| {
-                let d = scratch(&format!("{method}-{t}"));
+                let d = tmp.path().join(format!("{t}-threads"));
                 run(method, *t, &d);
                 d
             })
@@ -76,8 +77,5 @@ fn gait_runs_are_bit_identical_on_one_and_two_threads_for_every_estimator() {
             summary_numbers(&dirs[1]),
             "{method}"
         );
-        for d in dirs {
-            std::fs::remove_dir_all(d).unwrap();
-        }
     }
 }

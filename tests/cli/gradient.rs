@@ -1,6 +1,6 @@
 //! `kestrel gradient` as a user runs it: the real binary on a study shrunk with `--set`.
 
-use crate::common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, stderr};
 
 use std::process::Output;
 
@@ -47,7 +47,8 @@ fn small_study(out: &str, extra: &[&str]) -> Output {
 
 #[test]
 fn json_report_has_the_documented_shape_and_the_files_are_written() {
-    let dir = scratch("gradient");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("gradient");
     let out = dir.to_str().unwrap();
     let o = small_study(out, &["--json", "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -109,12 +110,12 @@ fn json_report_has_the_documented_shape_and_the_files_are_written() {
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(table.contains("reference: central differences, fixed seeding"));
     assert!(table.contains("lr-parameter"));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn bad_input_exits_2_naming_the_key() {
-    let dir = scratch("gradient-bad");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("gradient-bad");
     let out = dir.to_str().unwrap();
     let cases: [(&[&str], &str); 5] = [
         (&["--set", "gradient.bogus=1"], "bogus"),
@@ -136,5 +137,4 @@ fn bad_input_exits_2_naming_the_key() {
     let o = kestrel(&["gradient", "--config", "configs/hover.toml", "--out", out]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("task"), "{}", stderr(&o));
-    let _ = std::fs::remove_dir_all(dir);
 }

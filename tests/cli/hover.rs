@@ -1,6 +1,6 @@
 //! `kestrel hover` and `kestrel eval` as a user runs them: the real binary, real files.
 
-use crate::common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, stderr, summary};
 
 use std::path::Path;
 use std::process::Output;
@@ -25,7 +25,8 @@ fn short_hover(out: &Path, threads: &str) -> Output {
 
 #[test]
 fn hover_writes_the_run_directory_and_eval_reproduces_it() {
-    let dir = scratch("run");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
     let o = short_hover(&dir, "2");
     assert!(o.status.success(), "{}", stderr(&o));
     for file in [
@@ -95,12 +96,12 @@ fn hover_writes_the_run_directory_and_eval_reproduces_it() {
     let o = short_hover(&dir, "2");
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn one_and_two_threads_give_byte_identical_results() {
-    let (one, two) = (scratch("t1"), scratch("t2"));
+    let tmp = tempfile::tempdir().unwrap();
+    let (one, two) = (tmp.path().join("t1"), tmp.path().join("t2"));
     let a = short_hover(&one, "1");
     let b = short_hover(&two, "2");
     assert!(
@@ -119,13 +120,12 @@ fn one_and_two_threads_give_byte_identical_results() {
     }
     assert_eq!(sa["threads"], 1);
     assert_eq!(sb["threads"], 2);
-    std::fs::remove_dir_all(one).unwrap();
-    std::fs::remove_dir_all(two).unwrap();
 }
 
 #[test]
 fn bad_input_exits_2_naming_file_and_key() {
-    let dir = scratch("bad");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("bad");
     let out = dir.to_str().unwrap();
     let cases: [(&[&str], &str); 5] = [
         (&["--set", "search.epss=0.1"], "search.epss"),
@@ -160,5 +160,4 @@ fn bad_input_exits_2_naming_file_and_key() {
         "{msg}"
     );
     assert!(!dir.join("summary.json").exists());
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -1,7 +1,7 @@
 //! Every estimator on the hover task: the per-estimator configs load and validate, the
 //! lr-action score agrees with finite differences, and `kestrel hover` runs lr-action.
 
-use crate::common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, stderr, summary};
 
 use std::path::Path;
 
@@ -103,7 +103,8 @@ fn lr_action_agrees_with_central_differences_on_hover() {
 
 #[test]
 fn kestrel_hover_runs_lr_action() {
-    let dir = scratch("lr-action");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("lr-action");
     let o = kestrel(&[
         "hover",
         "--config",
@@ -128,5 +129,4 @@ fn kestrel_hover_runs_lr_action() {
     assert_eq!(summary["iterations"], 3);
     // 3 iterations of 2 scenarios x 4 explorations, plus theta scored on each iteration's 2.
     assert_eq!(summary["rollouts"], 3 * (2 * 4 + 2));
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -2,7 +2,7 @@
 //! reports its best iterate, the held-out evaluation sweeps both competition winds, and the
 //! integral class searches, evaluates and replays like the lecture's.
 
-use crate::common::{kestrel, scratch, stderr, summary};
+use crate::common::{kestrel, stderr, summary};
 
 use std::path::Path;
 
@@ -44,7 +44,8 @@ fn history_objectives(dir: &Path) -> Vec<f64> {
 
 #[test]
 fn a_fixed_seeding_run_ends_with_its_best_iterate_never_below_its_start() {
-    let dir = scratch("best");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("best");
     for extra in [&[][..], &["--set", "search.backtracks=3"]] {
         let s = windy_run(&dir, &[&["--force"], extra].concat());
         let h = history_objectives(&dir);
@@ -75,12 +76,12 @@ fn a_fixed_seeding_run_ends_with_its_best_iterate_never_below_its_start() {
         .unwrap();
     let written = params["params"]["aileron_y"].as_float();
     assert_eq!(written, s["final"]["params"]["aileron_y"].as_f64());
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn the_evaluation_sweeps_both_winds_for_the_initial_and_final_controller() {
-    let dir = scratch("sweep");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
     let s = windy_run(&dir, &["--set", "env.wind.kind=\"none\""]);
     let wind = s["eval"]["wind"].as_array().unwrap();
     let settings: Vec<&str> = wind
@@ -102,18 +103,17 @@ fn the_evaluation_sweeps_both_winds_for_the_initial_and_final_controller() {
         assert!(windy < s["eval"]["initial_objective"].as_f64().unwrap());
     }
     // A run in constant wind sweeps the same winds: its own is the first.
-    let windy = scratch("sweep-windy");
+    let windy = tmp.path().join("sweep-windy");
     let t = windy_run(&windy, &[]);
     let own = &t["eval"]["wind"][0];
     assert_eq!(own["objective"], t["eval"]["objective"]);
     assert_eq!(own["initial_objective"], t["eval"]["initial_objective"]);
-    std::fs::remove_dir_all(dir).unwrap();
-    std::fs::remove_dir_all(windy).unwrap();
 }
 
 #[test]
 fn the_integral_class_searches_evaluates_and_replays() {
-    let dir = scratch("integral");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("integral");
     let class = "policy.class=\"integral15\"";
     let s = windy_run(&dir, &["--set", class]);
     let params = std::fs::read_to_string(dir.join("params.toml")).unwrap();
@@ -156,7 +156,7 @@ fn the_integral_class_searches_evaluates_and_replays() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.join("replay.html").exists());
     // lr-action derives the integral class's score: it runs, and improves on its start.
-    let lr = scratch("integral-lr");
+    let lr = tmp.path().join("integral-lr");
     let s = windy_run(
         &lr,
         &[
@@ -170,13 +170,12 @@ fn the_integral_class_searches_evaluates_and_replays() {
     );
     let eval = &s["eval"];
     assert!(eval["objective"].as_f64() >= eval["initial_objective"].as_f64());
-    std::fs::remove_dir_all(dir).unwrap();
-    std::fs::remove_dir_all(lr).unwrap();
 }
 
 #[test]
 fn bad_class_and_safeguard_values_exit_2_naming_the_key() {
-    let dir = scratch("bad");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("bad");
     let out = dir.to_str().unwrap();
     for (set, key) in [
         ("policy.class=\"pid\"", "policy.class"),

@@ -1,19 +1,23 @@
-//! `kestrel inspect` as a user runs it: the real binary on the project's Aibo and on every
-//! file of the shared URDF corpus (`../shared/urdf-corpus`, beside the repository).
+//! `kestrel inspect` as a user runs it: the real binary on the project's robots, on small
+//! files of its own in the real-world idioms, and on every file of the real-world URDF corpus
+//! (third-party files, from the test-data directory: those parts skip, saying so, where
+//! `KESTREL_TEST_DATA` is unset).
 
-use crate::common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, stderr};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-fn corpus() -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/urdf-corpus");
-    assert!(
-        dir.is_dir(),
-        "{}: the shared URDF corpus is missing (these tests read it)",
-        dir.display()
-    );
-    dir
+/// The corpus files `names`, or none (the skip printed) without the test data.
+fn corpus(names: &[&str]) -> Vec<PathBuf> {
+    let relative: Vec<String> = names.iter().map(|n| format!("urdf-corpus/{n}")).collect();
+    let relative: Vec<&str> = relative.iter().map(String::as_str).collect();
+    kestrel_test_data::files(&relative).unwrap_or_default()
+}
+
+/// A file of kestrel's own, relative to the repository root.
+fn own(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
 fn inspect_json(path: &Path) -> (Output, Option<serde_json::Value>) {
@@ -37,15 +41,16 @@ fn inspect_json_args(args: &[&str]) -> (Output, Option<serde_json::Value>) {
 
 #[test]
 fn finds_four_legs_of_three_joints_on_every_quadruped() {
-    let mut files = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/aibo.urdf")];
-    for name in [
+    let mut files = vec![
+        own("assets/aibo.urdf"),
+        own("assets/industrial_quadruped.urdf"),
+    ];
+    files.extend(corpus(&[
         "unitree_a1.urdf",
         "unitree_go2.urdf",
         "stanford_pupper_v2b_floating.urdf",
         "aibo_ers7_dkotfis.urdf",
-    ] {
-        files.push(corpus().join(name));
-    }
+    ]));
     for file in files {
         let (o, json) = inspect_json(&file);
         assert!(o.status.success(), "{}: {}", file.display(), stderr(&o));
@@ -92,11 +97,16 @@ fn the_project_aibo_has_its_documented_shape() {
 
 #[test]
 fn xacro_leftovers_are_refused_with_exit_2() {
-    for name in [
+    let mut files = vec![
+        own("crates/sim/tests/fixtures/xacro_leftover.urdf"),
+        own("crates/sim/tests/fixtures/xacro_macro_only.urdf"),
+    ];
+    files.extend(corpus(&[
         "husky_xacro_leftover.urdf",
         "spot_feet_macro_xacro_only.urdf",
-    ] {
-        let file = corpus().join(name);
+    ]));
+    for file in files {
+        let name = file.file_name().unwrap().to_str().unwrap();
         let (o, _) = inspect_json(&file);
         assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
         let msg = stderr(&o);
@@ -107,8 +117,11 @@ fn xacro_leftovers_are_refused_with_exit_2() {
 
 #[test]
 fn every_corpus_file_is_reported_or_refused_never_a_panic() {
+    let Some(corpus) = kestrel_test_data::file("urdf-corpus") else {
+        return;
+    };
     let mut seen = 0;
-    for entry in std::fs::read_dir(corpus()).unwrap() {
+    for entry in std::fs::read_dir(corpus).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "urdf") {
             continue;
@@ -230,7 +243,9 @@ fn derived_gains_are_the_ones_kestrel_gait_runs_with() {
     // The ERS-7 file's inertias are placeholders: `kestrel gait` recomputes them
     // (env.recompute_inertia, on by default) before deriving its gains, whatever the flags
     // of the report's own loading say.
-    let ers7 = corpus().join("aibo_ers7_dkotfis.urdf");
+    let Some(ers7) = kestrel_test_data::file("urdf-corpus/aibo_ers7_dkotfis.urdf") else {
+        return;
+    };
     let derived = |flags: &[&str]| {
         let (o, json) = inspect_json_with(&ers7, flags);
         assert!(o.status.success(), "{}", stderr(&o));
@@ -244,9 +259,10 @@ fn derived_gains_are_the_ones_kestrel_gait_runs_with() {
 
 #[test]
 fn a_robot_gait_cannot_walk_has_no_derived_section_or_says_why() {
-    // Not a quadruped: the loader's report alone without a config; an error with one.
-    let quadrotor = corpus().join("crazyflie_cf2x.urdf");
-    let (o, json) = inspect_json(&quadrotor);
+    // Not a quadruped (the project's helicopter): the loader's report alone without a config;
+    // an error with one.
+    let helicopter = own("assets/helicopter.urdf");
+    let (o, json) = inspect_json(&helicopter);
     assert!(o.status.success(), "{}", stderr(&o));
     let report = json.unwrap();
     assert!(report.get("derived").is_none(), "{report}");
@@ -254,15 +270,16 @@ fn a_robot_gait_cannot_walk_has_no_derived_section_or_says_why() {
         "inspect",
         "--config",
         "configs/gait.toml",
-        quadrotor.to_str().unwrap(),
+        helicopter.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("crazyflie_cf2x.urdf"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("helicopter.urdf"), "{}", stderr(&o));
     // Given on the command line, the file is not blamed on the config's robot.urdf key.
     assert!(!stderr(&o).contains("robot.urdf"), "{}", stderr(&o));
     // A quadruped the gait refuses (a negative link mass, loaded here with --repair): the
     // report says why there is nothing derived.
-    let broken = scratch("inspect-broken").with_extension("urdf");
+    let tmp = tempfile::tempdir().unwrap();
+    let broken = tmp.path().join("broken.urdf");
     let aibo = std::fs::read_to_string("assets/aibo.urdf").unwrap();
     let torso = "<mass value=\"0.8\"/>";
     assert!(aibo.contains(torso));
@@ -276,5 +293,4 @@ fn a_robot_gait_cannot_walk_has_no_derived_section_or_says_why() {
         why.contains("kestrel gait (default config) refuses it"),
         "{why}"
     );
-    std::fs::remove_file(&broken).ok();
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::common::{kestrel, kestrel_command, scratch, stderr, summary};
+use crate::common::{kestrel, kestrel_command, stderr, summary};
 
 /// `mpirun -n RANKS kestrel`, from the workspace root. `--bind-to none`: Open MPI would
 /// otherwise pin each rank to one core, and a rank's rollout threads would share it.
@@ -57,7 +57,8 @@ fn params(dir: &Path) -> Vec<u8> {
 
 /// One process, then every ranks x threads in 1..=3 x 1..=2: params.toml byte-identical.
 fn matrix(task: &str, sets: &[&str], name: &str) {
-    let dir = scratch(name);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join(name);
     let one = dir.join("one");
     let o = kestrel(
         &search_args(task, sets, 2, &one)
@@ -85,7 +86,6 @@ fn matrix(task: &str, sets: &[&str], name: &str) {
             );
         }
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -105,7 +105,8 @@ fn gait_is_byte_identical_at_1_2_3_ranks_x_1_2_threads() {
 
 #[test]
 fn the_issues_gait_command_matches_one_process_at_3_ranks() {
-    let dir = scratch("mpi-gait-full");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mpi-gait-full");
     let sets = ["search.iterations=2"];
     let one = dir.join("one");
     let three = dir.join("three");
@@ -120,7 +121,6 @@ fn the_issues_gait_command_matches_one_process_at_3_ranks() {
         .unwrap();
     succeeded(o, "3 ranks");
     assert!(params(&one) == params(&three));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// Rows of history.csv written so far (iterations checkpointed).
@@ -229,7 +229,8 @@ fn send_signal(signal: &str, pid: u32) {
 
 #[test]
 fn a_killed_rank_ends_the_job_and_the_run_resumes_on_other_ranks_or_none() {
-    let dir = scratch("mpi-kill");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mpi-kill");
     let want = uninterrupted(&dir);
     let run = dir.join("killed");
     let mut child = two_ranks_two_iterations_in(&run);
@@ -273,12 +274,12 @@ fn a_killed_rank_ends_the_job_and_the_run_resumes_on_other_ranks_or_none() {
         "resumed on 3 ranks: params.toml differs"
     );
     assert_eq!(summary(&copy)["ranks"], 3);
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn sigusr1_to_mpirun_checkpoints_and_the_run_resumes_byte_identical() {
-    let dir = scratch("mpi-usr1");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mpi-usr1");
     let want = uninterrupted(&dir);
     let run = dir.join("stopped");
     let mut child = two_ranks_two_iterations_in(&run);
@@ -294,7 +295,6 @@ fn sigusr1_to_mpirun_checkpoints_and_the_run_resumes_byte_identical() {
         "resume on 2 ranks",
     );
     assert!(params(&run) == want, "resumed: params.toml differs");
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -339,7 +339,8 @@ fn same_stdout(args: &[&str], ranks: usize) {
 
 #[test]
 fn the_gradient_study_and_eval_are_distributed_and_identical() {
-    let dir = scratch("mpi-study");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mpi-study");
     let out = dir.to_str().unwrap().to_owned();
     let mut study = vec![
         "gradient",
@@ -393,7 +394,6 @@ fn the_gradient_study_and_eval_are_distributed_and_identical() {
         ],
         2,
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]

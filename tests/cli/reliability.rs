@@ -4,7 +4,7 @@
 //! on), non-finite steps (no params.toml), completed runs (never overwritten unless forced),
 //! and resumes with a different config or an edited URDF (refused).
 
-use crate::common::{kestrel, kestrel_command, scratch, stderr, summary};
+use crate::common::{kestrel, kestrel_command, stderr, summary};
 
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
@@ -177,7 +177,8 @@ fn interrupt_run(signal: &str, code: i32, dir: &Path, extra: &[&str]) -> u64 {
 
 #[test]
 fn sigint_checkpoints_and_resume_ends_byte_identical() {
-    let (run, whole) = (scratch("int"), scratch("int-ref"));
+    let tmp = tempfile::tempdir().unwrap();
+    let (run, whole) = (tmp.path().join("int"), tmp.path().join("int-ref"));
     reference(&whole);
     let done = interrupt_with("INT", 130, &run);
 
@@ -192,13 +193,12 @@ fn sigint_checkpoints_and_resume_ends_byte_identical() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_same_run(&run, &whole);
     assert_eq!(summary(&run)["resumed_at"], serde_json::json!([done]));
-    std::fs::remove_dir_all(run).unwrap();
-    std::fs::remove_dir_all(whole).unwrap();
 }
 
 #[test]
 fn sigterm_checkpoints_and_resume_ends_byte_identical_on_another_thread_count() {
-    let (run, whole) = (scratch("term"), scratch("term-ref"));
+    let tmp = tempfile::tempdir().unwrap();
+    let (run, whole) = (tmp.path().join("term"), tmp.path().join("term-ref"));
     reference(&whole);
     interrupt_with("TERM", 143, &run);
     // Resuming with the same config given again (and one thread instead of two) is fine.
@@ -211,13 +211,12 @@ fn sigterm_checkpoints_and_resume_ends_byte_identical_on_another_thread_count() 
     assert!(o.status.success(), "{}", stderr(&o));
     assert_same_run(&run, &whole);
     assert_eq!(summary(&run)["threads"], 1);
-    std::fs::remove_dir_all(run).unwrap();
-    std::fs::remove_dir_all(whole).unwrap();
 }
 
 #[test]
 fn resume_with_backtracking_and_a_selection_set_ends_byte_identical() {
-    let (run, whole) = (scratch("guarded"), scratch("guarded-ref"));
+    let tmp = tempfile::tempdir().unwrap();
+    let (run, whole) = (tmp.path().join("guarded"), tmp.path().join("guarded-ref"));
     reference_with(&whole, &GUARDED);
     let done = interrupt_run("INT", 130, &run, &GUARDED);
     let checkpoint = Checkpoint::read(&run, "hover").unwrap();
@@ -232,8 +231,6 @@ fn resume_with_backtracking_and_a_selection_set_ends_byte_identical() {
     let s = summary(&run);
     assert_eq!(s["final"]["selection"]["scenarios"], "selection");
     assert_eq!(s["final"]["selection"]["episodes"], 2);
-    std::fs::remove_dir_all(run).unwrap();
-    std::fs::remove_dir_all(whole).unwrap();
 }
 
 /// Every file in a killed run's directory is whole: the checkpoint reads back and agrees
@@ -260,7 +257,8 @@ fn assert_readable(dir: &Path) {
 
 #[test]
 fn kill_9_at_any_moment_leaves_a_resumable_directory() {
-    let (run, whole) = (scratch("kill"), scratch("kill-ref"));
+    let tmp = tempfile::tempdir().unwrap();
+    let (run, whole) = (tmp.path().join("kill"), tmp.path().join("kill-ref"));
     reference(&whole);
     let mut child = spawn(&hover_args(&run));
     wait_for_rows(&mut child, &run, 2);
@@ -284,8 +282,6 @@ fn kill_9_at_any_moment_leaves_a_resumable_directory() {
         assert!(o.status.success(), "{}", stderr(&o));
     }
     assert_same_run(&run, &whole);
-    std::fs::remove_dir_all(run).unwrap();
-    std::fs::remove_dir_all(whole).unwrap();
 }
 
 /// A short complete run (6 iterations) into `dir` with `extra` arguments.
@@ -312,7 +308,8 @@ fn short_run(dir: &Path, extra: &[&str]) -> Output {
 
 #[test]
 fn diverging_parameters_are_failed_rollouts_and_the_search_goes_on() {
-    let dir = scratch("diverge");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("diverge");
     // A pitch-rate gain of 1e6 flips the helicopter over within a second in every rollout.
     let o = short_run(&dir, &["--set", "initial.elevator_q=1e6"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -355,12 +352,12 @@ fn diverging_parameters_are_failed_rollouts_and_the_search_goes_on() {
         "1",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn a_step_to_infinity_stops_the_run_without_writing_params() {
-    let dir = scratch("inf-step");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("inf-step");
     let o = short_run(
         &dir,
         &[
@@ -381,12 +378,12 @@ fn a_step_to_infinity_stops_the_run_without_writing_params() {
     // The checkpoint keeps the last finite state.
     let checkpoint = Checkpoint::read(&dir, "hover").unwrap();
     assert!(checkpoint.state.theta.iter().all(|v| v.is_finite()));
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn completed_runs_are_kept_unless_forced() {
-    let dir = scratch("force");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("force");
     let o = short_run(&dir, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let before = std::fs::read(dir.join("params.toml")).unwrap();
@@ -409,12 +406,12 @@ fn completed_runs_are_kept_unless_forced() {
         dir.join("notes.txt").exists(),
         "--force removes only the run's files"
     );
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
 fn resume_refuses_another_config_an_edited_urdf_or_a_damaged_checkpoint() {
-    let dir = scratch("refuse");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("refuse");
     std::fs::create_dir_all(&dir).unwrap();
     let urdf = dir.join("heli.urdf");
     std::fs::copy(
@@ -473,5 +470,4 @@ fn resume_refuses_another_config_an_edited_urdf_or_a_damaged_checkpoint() {
     let o = kestrel(&["hover", "--resume", dir.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("no checkpoint.toml"), "{}", stderr(&o));
-    std::fs::remove_dir_all(dir).unwrap();
 }

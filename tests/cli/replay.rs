@@ -4,7 +4,7 @@
 //! The rendering check needs Debian's chromium (installed by .ci/run). Where it is missing
 //! the test says so and passes, unless KESTREL_REQUIRE_CHROMIUM=1 (set by CI) makes it fail.
 
-use crate::common::{kestrel, scratch, stderr};
+use crate::common::{kestrel, stderr};
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -99,7 +99,8 @@ fn screenshot(page: &Path, dir: &Path) -> Option<PathBuf> {
 
 #[test]
 fn replay_page_is_self_contained_and_renders_the_helicopter() {
-    let dir = scratch("replay-hover");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("replay-hover");
     let o = kestrel(&[
         "hover",
         "--config",
@@ -117,8 +118,8 @@ fn replay_page_is_self_contained_and_renders_the_helicopter() {
     assert!(o.status.success(), "{}", stderr(&o));
     let page = replay(&dir);
 
-    // Not a run directory: exit 2.
-    let o = kestrel(&["replay", std::env::temp_dir().to_str().unwrap()]);
+    // Not a run directory (the one holding it): exit 2.
+    let o = kestrel(&["replay", tmp.path().to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
 
     if let Some(shot) = screenshot(&page, &dir) {
@@ -129,14 +130,14 @@ fn replay_page_is_self_contained_and_renders_the_helicopter() {
         );
         assert!(body > 0.01, "the helicopter is not drawn: {body}");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 /// A gait run cut as short as the command allows (one iteration of two policies, a 1 s
 /// evaluation episode, no robustness sweep) still writes its plot, and replays.
 #[test]
 fn gait_run_plots_its_episode_and_replays_the_quadruped() {
-    let dir = scratch("replay-gait");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("replay-gait");
     let o = kestrel(&[
         "gait",
         "--config",
@@ -195,5 +196,4 @@ fn gait_run_plots_its_episode_and_replays_the_quadruped() {
         assert!(torso > 0.01, "the torso is not drawn: {torso}");
         assert!(legs > 0.005, "the legs are not drawn: {legs}");
     }
-    std::fs::remove_dir_all(dir).unwrap();
 }

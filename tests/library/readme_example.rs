@@ -19,8 +19,8 @@ fn readme_program(readme: &str) -> String {
 fn readme_library_example_builds_and_runs_in_a_new_crate() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let program = readme_program(&std::fs::read_to_string(root.join("README.md")).unwrap());
-    let dir = std::env::temp_dir().join(format!("kestrel-readme-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     std::fs::create_dir_all(dir.join("src")).unwrap();
     let crate_path = |name: &str| root.join("crates").join(name).display().to_string();
     std::fs::write(
@@ -60,5 +60,4 @@ fn readme_library_example_builds_and_runs_in_a_new_crate() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(stdout.contains("held-out mean return"), "{stdout}");
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -1,4 +1,5 @@
-"""Shared fixtures: the repository's configs, the `kestrel` CLI to compare with, Ray."""
+"""Shared fixtures: the repository's configs, third-party robot files (the test-data
+directory), the `kestrel` CLI to compare with, Ray."""
 
 from __future__ import annotations
 
@@ -21,6 +22,25 @@ def hover_toml() -> Path:
 @pytest.fixture(scope="session")
 def gait_toml() -> Path:
     return CONFIGS / "gait.toml"
+
+
+@pytest.fixture(scope="session")
+def test_data() -> Path:
+    """The directory of third-party robot files (`urdf-corpus/`, `mjcf-corpus/`) named by
+    KESTREL_TEST_DATA, as the Rust tests find it (crates/test-data): the repository ships only
+    files kestrel wrote itself. Skips where the variable is unset; fails instead where
+    KESTREL_REQUIRE_TEST_DATA is set too (CI), so that nothing is skipped unnoticed."""
+    given = os.environ.get("KESTREL_TEST_DATA")
+    if not given:
+        if os.environ.get("KESTREL_REQUIRE_TEST_DATA"):
+            pytest.fail("KESTREL_REQUIRE_TEST_DATA is set but KESTREL_TEST_DATA is not")
+        pytest.skip(
+            "needs third-party robot files: set KESTREL_TEST_DATA to the directory holding "
+            "urdf-corpus/ and mjcf-corpus/ to run it"
+        )
+    root = Path(given)
+    assert (root / "urdf-corpus").is_dir(), f"KESTREL_TEST_DATA={given} has no urdf-corpus/"
+    return root
 
 
 def _find_kestrel() -> Path | None:

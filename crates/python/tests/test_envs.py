@@ -147,6 +147,23 @@ def test_another_quadruped_urdf_is_loaded(gait_toml):
     assert not np.array_equal(env.action_space.high, aibo.action_space.high)
 
 
+def test_a_third_party_quadruped_urdf_is_loaded_and_steps(test_data):
+    # The corpus's ERS-7: its placeholder servo values and inertias are replaced by the
+    # default config's, as in `kestrel gait`; its actions are its own joints.
+    urdf = test_data / "urdf-corpus" / "aibo_ers7_dkotfis.urdf"
+    caught = checker_warnings(QUADRUPED, urdf=urdf, episode_s=1.0)
+    assert all(NOT_NORMALISED in w for w in caught), caught
+    env = gym.make(QUADRUPED, urdf=urdf)
+    assert env.unwrapped.action_names != gym.make(QUADRUPED).unwrapped.action_names
+    obs, _ = env.reset(seed=0)
+    middle = (env.action_space.low + env.action_space.high) / 2
+    for _ in range(20):
+        obs, reward, terminated, truncated, _ = env.step(middle.astype(env.action_space.dtype))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        if terminated or truncated:
+            break
+
+
 def test_bad_arguments_raise_with_kestrel_messages(tmp_path):
     with pytest.raises(ValueError, match="robot.urdf"):
         gym.make(QUADRUPED, urdf=tmp_path / "missing.urdf")

@@ -23,7 +23,7 @@
 //! ```
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The environment variable naming the test-data directory.
 pub const VAR: &str = "KESTREL_TEST_DATA";
@@ -40,13 +40,33 @@ pub const REQUIRE_VAR: &str = "KESTREL_REQUIRE_TEST_DATA";
 /// is not: both are a broken test set-up, never a reason to skip.
 pub fn file(relative: &str) -> Option<PathBuf> {
     let root = root(relative)?;
+    Some(existing(&root, relative))
+}
+
+/// `root/relative`, which must exist: a test-data directory without it is a broken set-up.
+fn existing(root: &Path, relative: &str) -> PathBuf {
     let path = root.join(relative);
     assert!(
         path.exists(),
         "{VAR}={} has no {relative} (expected the directory holding urdf-corpus/ and mjcf-corpus/)",
         root.display()
     );
-    Some(path)
+    path
+}
+
+/// The paths of several files inside the test-data directory, or `None` (after printing one
+/// line naming them all) when [`VAR`] is unset: for a test that goes over a list of files.
+///
+/// # Panics
+/// As [`file`] does, for the first of them that is not there.
+pub fn files(relative: &[&str]) -> Option<Vec<PathBuf>> {
+    let needs = match relative {
+        [one] => (*one).to_owned(),
+        [first, rest @ ..] => format!("{first} and {} more files", rest.len()),
+        [] => "no file".to_owned(),
+    };
+    let root = root(&needs)?;
+    Some(relative.iter().map(|r| existing(&root, r)).collect())
 }
 
 /// The test-data directory itself, or `None` (after printing the skip line) when [`VAR`] is
@@ -66,14 +86,15 @@ pub fn root(needs: &str) -> Option<PathBuf> {
     }
 }
 
-/// Prints the one skip line. It goes to the process's standard error directly, not through
-/// `eprintln!`, so that the test harness's output capture does not hide it.
+/// Prints the one skip line ("what needs": a test that also checks the project's own files
+/// runs those and skips only the rest). It goes to the process's standard error directly, not
+/// through `eprintln!`, so that the test harness's output capture does not hide it.
 fn skip(needs: &str) {
     let thread = std::thread::current();
     let test = thread.name().unwrap_or("a test");
     let _ = writeln!(
         std::io::stderr(),
-        "skipped: {test} (needs {needs}; set {VAR} to the directory holding urdf-corpus/ and mjcf-corpus/ to run it)"
+        "skipped: {test}: what needs {needs} (set {VAR} to the directory holding urdf-corpus/ and mjcf-corpus/ to run it)"
     );
 }
 

@@ -361,9 +361,8 @@ mod tests {
 
     #[test]
     fn a_task_of_its_own_runs_and_counts_diverged_rollouts() {
-        let dir = std::env::temp_dir().join(format!("kestrel-toy-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let config = dir.join("toy.toml");
         // Central differences at x = 2.99 with eps 0.05 put one point beyond 3.
         std::fs::write(
@@ -406,6 +405,5 @@ mod tests {
         };
         let err = run::<Toy>(&resume).unwrap_err();
         assert!(err.downcast_ref::<InputError>().is_some(), "{err}");
-        std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -19,11 +19,20 @@ fn aibo() -> String {
     format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn corpus(name: &str) -> String {
+fn industrial() -> String {
     format!(
-        "{}/../../../shared/urdf-corpus/{name}",
+        "{}/../../assets/industrial_quadruped.urdf",
         env!("CARGO_MANIFEST_DIR")
     )
+}
+
+/// Third-party quadrupeds of the URDF corpus, from the test-data directory; none (the skip
+/// printed) where `KESTREL_TEST_DATA` is unset.
+fn corpus(names: &[&str]) -> Vec<String> {
+    let relative: Vec<String> = names.iter().map(|n| format!("urdf-corpus/{n}")).collect();
+    let relative: Vec<&str> = relative.iter().map(String::as_str).collect();
+    let paths = kestrel_test_data::files(&relative).unwrap_or_default();
+    paths.iter().map(|p| p.display().to_string()).collect()
 }
 
 /// Targets are the feet of random configurations in the middle of the joint ranges, so they
@@ -61,9 +70,11 @@ fn ik_reaches_targets_within_a_millimetre_on_aibo() {
 }
 
 #[test]
-fn ik_reaches_targets_within_a_millimetre_on_corpus_robots() {
-    check_workspace(&corpus("unitree_a1.urdf"));
-    check_workspace(&corpus("aibo_ers7_dkotfis.urdf"));
+fn ik_reaches_targets_within_a_millimetre_on_other_robots() {
+    check_workspace(&industrial());
+    for path in corpus(&["unitree_a1.urdf", "aibo_ers7_dkotfis.urdf"]) {
+        check_workspace(&path);
+    }
 }
 
 #[test]
@@ -86,12 +97,13 @@ fn ik_solution_respects_joint_limits() {
 
 #[test]
 fn default_gait_is_within_the_workspace_of_each_robot() {
-    for path in [
-        aibo(),
-        corpus("aibo_ers7_dkotfis.urdf"),
-        corpus("unitree_a1.urdf"),
-        corpus("unitree_go2.urdf"),
-    ] {
+    let mut robots = vec![aibo(), industrial()];
+    robots.extend(corpus(&[
+        "aibo_ers7_dkotfis.urdf",
+        "unitree_a1.urdf",
+        "unitree_go2.urdf",
+    ]));
+    for path in robots {
         let r = robot(&path);
         let locus = GaitLocus::default_for(&r.legs);
         let mut g = GaitController::new(&r.legs, locus).unwrap();

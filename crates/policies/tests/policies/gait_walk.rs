@@ -1,4 +1,5 @@
-//! The default gait walking in simulation, on the project's Aibo and the corpus ERS-7.
+//! The default gait walking in simulation, on the project's Aibo and the corpus ERS-7 (a
+//! third-party file: that test skips, saying so, where `KESTREL_TEST_DATA` is unset).
 
 use kestrel_policies::gait::{GaitController, GaitLocus};
 use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv};
@@ -6,13 +7,6 @@ use kestrel_sim::run_episode;
 
 fn aibo() -> String {
     format!("{}/../../assets/aibo.urdf", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn ers7() -> String {
-    format!(
-        "{}/../../../shared/urdf-corpus/aibo_ers7_dkotfis.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    )
 }
 
 fn walk(
@@ -47,12 +41,16 @@ fn default_gait_walks_forward_on_aibo() {
 
 #[test]
 fn default_gait_walks_forward_on_ers7() {
+    // The third-party ERS-7 description, from the test-data directory.
+    let Some(ers7) = kestrel_test_data::file("urdf-corpus/aibo_ers7_dkotfis.urdf") else {
+        return;
+    };
     // Its servo values (1000 N m, 0.5 rad/s, damping 10000) and inertias (1 kg m^2 on 0.1 kg
     // links) are placeholders: the default config replaces them, with warnings.
-    let env = QuadrupedEnv::from_urdf(ers7(), QuadrupedConfig::default()).unwrap();
+    let env = QuadrupedEnv::from_urdf(&ers7, QuadrupedConfig::default()).unwrap();
     let w = env.warnings().join("\n");
     assert!(w.contains("placeholder") && w.contains("recomputed"), "{w}");
-    let m = walk(&ers7(), QuadrupedConfig::default(), None, 0);
+    let m = walk(ers7.to_str().unwrap(), QuadrupedConfig::default(), None, 0);
     println!("ers7: {m:?}");
     assert!(!m.fell, "{m:?}");
     assert!(m.speed_m_s > 0.03, "{m:?}");

@@ -231,17 +231,21 @@ fn body_shapes_and_poses_follow_the_simulated_bodies() {
 #[test]
 #[ignore]
 fn print_derived_servos() {
-    for urdf in [
+    let mut robots = vec![
         aibo(),
-        "/work/shared/urdf-corpus/unitree_a1.urdf".into(),
-        "/work/shared/urdf-corpus/unitree_go2.urdf".into(),
-        "/work/shared/urdf-corpus/stanford_pupper_v2b_floating.urdf".into(),
-        "/work/shared/urdf-corpus/aibo_ers7_dkotfis.urdf".into(),
         format!(
             "{}/../../assets/industrial_quadruped.urdf",
             env!("CARGO_MANIFEST_DIR")
         ),
-    ] {
+    ];
+    let corpus = kestrel_test_data::files(&[
+        "urdf-corpus/unitree_a1.urdf",
+        "urdf-corpus/unitree_go2.urdf",
+        "urdf-corpus/stanford_pupper_v2b_floating.urdf",
+        "urdf-corpus/aibo_ers7_dkotfis.urdf",
+    ]);
+    robots.extend(corpus.iter().flatten().map(|p| p.display().to_string()));
+    for urdf in robots {
         let config = QuadrupedConfig {
             kp: Gain::Auto,
             kd: Gain::Auto,

@@ -1,15 +1,41 @@
-//! The loader on the project's own Aibo and on every file of the real-world corpus.
+//! The loader on the project's own robots, on small files of its own that reproduce the
+//! real-world idioms, and on every file of the real-world corpus (third-party files, read from
+//! the test-data directory: those parts skip, saying so, where `KESTREL_TEST_DATA` is unset).
 
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::urdf::{self, LoadOptions, UrdfError};
 
-fn corpus(name: &str) -> String {
-    format!(
-        "{}/../../../shared/urdf-corpus/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    )
+/// The corpus files `names`, or `None` (the skip printed) without the test data.
+fn corpus(names: &[&str]) -> Option<Vec<String>> {
+    let relative: Vec<String> = names.iter().map(|n| format!("urdf-corpus/{n}")).collect();
+    let relative: Vec<&str> = relative.iter().map(String::as_str).collect();
+    let paths = kestrel_test_data::files(&relative)?;
+    Some(paths.iter().map(|p| p.display().to_string()).collect())
 }
+
+/// One corpus file, or `None` (the skip printed) without the test data.
+fn corpus_file(name: &str) -> Option<String> {
+    corpus(&[name]).map(|mut one| one.remove(0))
+}
+
+/// `own` files followed by the corpus files `names` where the test data is there.
+fn with_corpus(mut own: Vec<String>, names: &[&str]) -> Vec<String> {
+    own.extend(corpus(names).unwrap_or_default());
+    own
+}
+
+/// A file of kestrel's own that reproduces a real-world idiom.
+fn fixture(name: &str) -> String {
+    format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+const CORPUS_QUADRUPEDS: [&str; 4] = [
+    "unitree_a1.urdf",
+    "unitree_go2.urdf",
+    "stanford_pupper_v2b_floating.urdf",
+    "aibo_ers7_dkotfis.urdf",
+];
 
 fn aibo() -> String {
     asset("aibo.urdf")
@@ -19,16 +45,13 @@ fn asset(name: &str) -> String {
     format!("{}/../../assets/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every quadruped description the project has: its own two and the corpus's four.
+/// Every quadruped description the project has: its own two and the corpus's four (where
+/// the test data is there).
 fn quadrupeds() -> Vec<String> {
-    vec![
-        aibo(),
-        asset("industrial_quadruped.urdf"),
-        corpus("unitree_a1.urdf"),
-        corpus("unitree_go2.urdf"),
-        corpus("stanford_pupper_v2b_floating.urdf"),
-        corpus("aibo_ers7_dkotfis.urdf"),
-    ]
+    with_corpus(
+        vec![aibo(), asset("industrial_quadruped.urdf")],
+        &CORPUS_QUADRUPEDS,
+    )
 }
 
 fn assert_quadruped(path: &str) {
@@ -93,10 +116,10 @@ fn written_mass(path: &str) -> f64 {
 
 #[test]
 fn the_total_mass_is_the_files_link_masses() {
-    let mut files = quadrupeds();
-    files.push(corpus("crazyflie_cf2x.urdf"));
-    files.push(corpus("pr2_gripper_mimic.urdf"));
-    for f in files {
+    let mut names = CORPUS_QUADRUPEDS.to_vec();
+    names.extend(["crazyflie_cf2x.urdf", "pr2_gripper_mimic.urdf"]);
+    let own = vec![aibo(), asset("industrial_quadruped.urdf")];
+    for f in with_corpus(own, &names) {
         let report = urdf::inspect(&f, &LoadOptions::default()).unwrap();
         let written = written_mass(&f);
         assert!(
@@ -148,7 +171,8 @@ fn the_industrial_quadruped_simulates() {
 }
 
 /// Whether a joint name marks the `front`/`rear` and `left`/`right` corner of `position`, in
-/// the corpus's conventions (`leftFrontLegMotor`, `FL_hip_joint`, `legLF1`, `fl_rotator`).
+/// the conventions of the corpus and the project's own files (`leftFrontLegMotor`,
+/// `FL_hip_joint`, `legLF1`, `fl_rotator`, the hind legs' `hl_rotator` and `LH_HAA`).
 fn name_matches_corner(joint: &str, position: &str) -> bool {
     let n = joint.to_lowercase();
     let (front, left) = (position.starts_with("front"), position.ends_with("left"));
@@ -156,24 +180,19 @@ fn name_matches_corner(joint: &str, position: &str) -> bool {
         if front { "front" } else { "rear" },
         if left { "left" } else { "right" },
     );
-    let code = match (front, left) {
-        (true, true) => ["fl", "lf"],
-        (true, false) => ["fr", "rf"],
-        (false, true) => ["rl", "lb"],
-        (false, false) => ["rr", "rb"],
+    let code: &[&str] = match (front, left) {
+        (true, true) => &["fl", "lf"],
+        (true, false) => &["fr", "rf"],
+        (false, true) => &["rl", "lb", "hl", "lh"],
+        (false, false) => &["rr", "rb", "hr", "rh"],
     };
     (n.contains(words.0) && n.contains(words.1)) || code.iter().any(|c| n.contains(c))
 }
 
 #[test]
 fn legs_sit_at_the_corners_their_names_say() {
-    for f in [
-        "unitree_a1.urdf",
-        "unitree_go2.urdf",
-        "stanford_pupper_v2b_floating.urdf",
-        "aibo_ers7_dkotfis.urdf",
-    ] {
-        let report = urdf::inspect(corpus(f), &LoadOptions::default()).unwrap();
+    for f in quadrupeds() {
+        let report = urdf::inspect(&f, &LoadOptions::default()).unwrap();
         for leg in &report.legs {
             assert!(
                 name_matches_corner(&leg.joints[0], &leg.name),
@@ -187,7 +206,10 @@ fn legs_sit_at_the_corners_their_names_say() {
 
 #[test]
 fn ers7_warns_about_placeholders_and_head_chain() {
-    let report = urdf::inspect(corpus("aibo_ers7_dkotfis.urdf"), &LoadOptions::default()).unwrap();
+    let Some(ers7) = corpus_file("aibo_ers7_dkotfis.urdf") else {
+        return;
+    };
+    let report = urdf::inspect(ers7, &LoadOptions::default()).unwrap();
     let all = report.warnings.join("\n");
     assert!(all.contains("headPan"), "{all}");
     assert!(all.contains("radius of gyration"), "{all}");
@@ -202,7 +224,10 @@ fn ers7_inertia_recomputed_on_request() {
         recompute_inertia: true,
         ..Default::default()
     };
-    let model = urdf::load(corpus("aibo_ers7_dkotfis.urdf"), &options).unwrap();
+    let Some(ers7) = corpus_file("aibo_ers7_dkotfis.urdf") else {
+        return;
+    };
+    let model = urdf::load(ers7, &options).unwrap();
     let all = model.warnings.join("\n");
     assert!(all.contains("recomputed"), "{all}");
     for link in &model.links {
@@ -218,8 +243,21 @@ fn ers7_inertia_recomputed_on_request() {
 }
 
 #[test]
+fn unevaluated_xacro_is_refused_naming_the_joint_and_attribute() {
+    let e = urdf::load(fixture("xacro_leftover.urdf"), &LoadOptions::default()).unwrap_err();
+    assert!(matches!(e, UrdfError::Xacro { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(msg.contains("xacro_leftover.urdf"), "{msg}");
+    assert!(msg.contains("joint \"imu_joint\""), "{msg}");
+    assert!(msg.contains("`rpy`"), "{msg}");
+}
+
+#[test]
 fn husky_xacro_is_refused_naming_joint_and_attribute() {
-    let e = urdf::load(corpus("husky_xacro_leftover.urdf"), &LoadOptions::default()).unwrap_err();
+    let Some(husky) = corpus_file("husky_xacro_leftover.urdf") else {
+        return;
+    };
+    let e = urdf::load(husky, &LoadOptions::default()).unwrap_err();
     assert!(matches!(e, UrdfError::Xacro { .. }), "{e}");
     let msg = e.to_string();
     assert!(msg.contains("husky_xacro_leftover.urdf"), "{msg}");
@@ -228,21 +266,24 @@ fn husky_xacro_is_refused_naming_joint_and_attribute() {
 }
 
 #[test]
-fn spot_macro_is_refused_for_having_no_links() {
-    let e = urdf::load(
-        corpus("spot_feet_macro_xacro_only.urdf"),
-        &LoadOptions::default(),
-    )
-    .unwrap_err();
-    assert!(matches!(e, UrdfError::NoLinks { .. }), "{e}");
-    assert!(e.to_string().contains("no <link>"), "{e}");
+fn a_xacro_macro_file_is_refused_for_having_no_links() {
+    let mut files = vec![fixture("xacro_macro_only.urdf")];
+    files.extend(corpus_file("spot_feet_macro_xacro_only.urdf"));
+    for f in files {
+        let e = urdf::load(&f, &LoadOptions::default()).unwrap_err();
+        assert!(matches!(e, UrdfError::NoLinks { .. }), "{f}: {e}");
+        assert!(e.to_string().contains("no <link>"), "{f}: {e}");
+    }
 }
 
 #[test]
 fn other_corpus_files_load_or_refuse_cleanly() {
-    for f in ["crazyflie_cf2x.urdf", "pr2_gripper_mimic.urdf"] {
-        let report = urdf::inspect(corpus(f), &LoadOptions::default())
-            .unwrap_or_else(|e| panic!("{f}: {e}"));
+    let Some(files) = corpus(&["crazyflie_cf2x.urdf", "pr2_gripper_mimic.urdf"]) else {
+        return;
+    };
+    for f in files {
+        let report =
+            urdf::inspect(&f, &LoadOptions::default()).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(report.legs.is_empty(), "{f}: {report}");
         assert!(report.mass_kg > 0.0);
     }
@@ -266,11 +307,13 @@ fn report_serialises_with_the_documented_keys() {
 #[test]
 #[ignore]
 fn print_reports() {
-    let mut files = vec![aibo()];
-    for entry in std::fs::read_dir(corpus("")).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "urdf") {
-            files.push(path.display().to_string());
+    let mut files = vec![aibo(), asset("industrial_quadruped.urdf")];
+    if let Some(corpus) = kestrel_test_data::file("urdf-corpus") {
+        for entry in std::fs::read_dir(corpus).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "urdf") {
+                files.push(path.display().to_string());
+            }
         }
     }
     files.sort();
@@ -298,24 +341,33 @@ fn model_fingerprint(model: &urdf::RobotModel) -> String {
 
 const RECORDED_MODELS: &str = "tests/fixtures/recorded_models.txt";
 
-/// The bundled Aibo and the corpus robots load to the models recorded before the loader learnt
-/// the real-world idioms (fixed-joint merging, huge limits, folded rotors), under the default
-/// options and under the quadruped config's (`recompute_inertia`): the existing simulation
-/// results stay bit-identical. `KESTREL_RECORD_MODELS=1` rewrites the record, for a change that
-/// is meant to alter a model.
-#[test]
-fn models_match_the_recorded_ones() {
-    let files = [
-        aibo(),
-        corpus("aibo_ers7_dkotfis.urdf"),
-        corpus("crazyflie_cf2x.urdf"),
-        corpus("pr2_gripper_mimic.urdf"),
-        corpus("stanford_pupper_v2b_floating.urdf"),
-        corpus("unitree_a1.urdf"),
-        corpus("unitree_go2.urdf"),
-    ];
-    let mut text = String::new();
-    for file in &files {
+/// The record's sections, by heading (`== FILE recompute_inertia=BOOL`), in heading order.
+type Sections = std::collections::BTreeMap<String, String>;
+
+/// The sections of `text`, a record in the file's format.
+fn sections(text: &str) -> Sections {
+    let mut out = Sections::new();
+    let mut heading = String::new();
+    for line in text.lines() {
+        if line.starts_with("== ") {
+            heading = line.to_owned();
+            out.insert(heading.clone(), String::new());
+        } else {
+            let body = out
+                .get_mut(&heading)
+                .expect("a record starts with a heading");
+            *body += line;
+            *body += "\n";
+        }
+    }
+    out
+}
+
+/// The sections `files` load to now, under the default options and under the quadruped
+/// config's (`recompute_inertia`).
+fn loaded_sections(files: &[String]) -> Sections {
+    let mut out = Sections::new();
+    for file in files {
         for recompute_inertia in [false, true] {
             let options = LoadOptions {
                 repair: false,
@@ -323,14 +375,42 @@ fn models_match_the_recorded_ones() {
             };
             let model = urdf::load(file, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
             let name = std::path::Path::new(file).file_name().unwrap().display();
-            text += &format!("== {name} recompute_inertia={recompute_inertia}\n");
-            text += &model_fingerprint(&model);
+            let heading = format!("== {name} recompute_inertia={recompute_inertia}");
+            out.insert(heading, model_fingerprint(&model));
         }
     }
+    out
+}
+
+/// The bundled Aibo and the corpus robots (where the test data is there) load to the models
+/// recorded before the loader learnt the real-world idioms (fixed-joint merging, huge limits,
+/// folded rotors): the existing simulation results stay bit-identical. `KESTREL_RECORD_MODELS=1`
+/// rewrites the record (the test data is needed then), for a change that is meant to alter a
+/// model.
+#[test]
+fn models_match_the_recorded_ones() {
+    const CORPUS: [&str; 6] = [
+        "aibo_ers7_dkotfis.urdf",
+        "crazyflie_cf2x.urdf",
+        "pr2_gripper_mimic.urdf",
+        "stanford_pupper_v2b_floating.urdf",
+        "unitree_a1.urdf",
+        "unitree_go2.urdf",
+    ];
+    let corpus = corpus(&CORPUS);
+    let all_files = corpus.is_some();
+    let mut files = vec![aibo()];
+    files.extend(corpus.unwrap_or_default());
+    let now = loaded_sections(&files);
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(RECORDED_MODELS);
     if std::env::var_os("KESTREL_RECORD_MODELS").is_some() {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(&path, &text).unwrap();
+        assert!(
+            all_files,
+            "recording needs every file: set {}",
+            kestrel_test_data::VAR
+        );
+        let text: String = now.iter().map(|(h, body)| format!("{h}\n{body}")).collect();
+        std::fs::write(&path, text).unwrap();
         return;
     }
     let recorded = std::fs::read_to_string(&path).unwrap_or_else(|e| {
@@ -339,19 +419,25 @@ fn models_match_the_recorded_ones() {
             path.display()
         )
     });
-    let mut section = "";
-    for (now, then) in text.lines().zip(recorded.lines()) {
-        if now.starts_with("== ") {
-            section = now;
+    let recorded = sections(&recorded);
+    for (heading, body) in &now {
+        let then = recorded
+            .get(heading)
+            .unwrap_or_else(|| panic!("{heading}: not in the record"));
+        for (now, then) in body.lines().zip(then.lines()) {
+            assert_eq!(
+                now, then,
+                "{heading}: the model differs from the recorded one"
+            );
         }
         assert_eq!(
-            now, then,
-            "{section}: the model differs from the recorded one"
+            body.lines().count(),
+            then.lines().count(),
+            "{heading}: not the recorded model"
         );
     }
-    assert_eq!(
-        text.lines().count(),
-        recorded.lines().count(),
-        "not the recorded models"
-    );
+    if all_files {
+        let stale: Vec<&String> = recorded.keys().filter(|h| !now.contains_key(*h)).collect();
+        assert!(stale.is_empty(), "recorded but no longer loaded: {stale:?}");
+    }
 }

@@ -1,5 +1,6 @@
-//! Mutated corpus files (truncations, swapped numbers, deleted elements) never panic the
-//! loader or leg discovery.
+//! Mutated URDF files (truncations, swapped numbers, deleted elements) never panic the
+//! loader, leg discovery or the simulation: the project's own file in the real-world idioms
+//! always, the real-world corpus where the test data is there.
 
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
@@ -78,8 +79,13 @@ fn mutate(text: &str, rng: &mut ChaCha8Rng) -> String {
     }
 }
 
-#[test]
-fn mutated_corpus_never_panics() {
+/// Loads 250 mutations of each file in `paths` (plain and repaired) and, where one still
+/// has four legs, builds its simulation and steps it: none may panic. Returns how many
+/// mutations were refused and how many loaded.
+fn assert_mutations_never_panic(paths: &[String]) -> [usize; 2] {
+    // The panic hook is process-wide: the tests that replace it take turns.
+    static HOOK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _turn = HOOK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     let mut outcomes = [0usize; 2];
     // Silence urdf-rs panics caught by the loader's catch_unwind.
@@ -87,18 +93,7 @@ fn mutated_corpus_never_panics() {
         *LAST_PANIC.lock().unwrap() =
             format!("{info}\n{}", std::backtrace::Backtrace::force_capture());
     }));
-    let corpus = FILES.map(|f| {
-        format!(
-            "{}/../../../shared/urdf-corpus/{f}",
-            env!("CARGO_MANIFEST_DIR")
-        )
-    });
-    // The project's own description in the real-world idioms (KDL root, rotors, huge limits).
-    let industrial = format!(
-        "{}/../../assets/industrial_quadruped.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    for path in corpus.iter().chain([&industrial]) {
+    for path in paths {
         let f = std::path::Path::new(path).file_name().unwrap().display();
         let text = std::fs::read_to_string(path).unwrap();
         for _ in 0..250 {
@@ -108,40 +103,79 @@ fn mutated_corpus_never_panics() {
                     repair,
                     recompute_inertia: repair,
                 };
-                let r = std::panic::catch_unwind(|| {
-                    let Ok(model) = urdf::load_str(path, &m, &options) else {
-                        return false;
-                    };
-                    let report = urdf::RobotReport::from_model(&model);
-                    if report.legs.len() == 4 {
-                        // The simulation must cope too: build it and take a few steps.
-                        let mut config = QuadrupedConfig::default();
-                        config.servo.effort_nm = Some(1.0);
-                        config.servo.velocity_rad_s = Some(6.0);
-                        if let Ok(robot) = QuadrupedRobot::from_model(model, &config) {
-                            if let Ok(mut env) = QuadrupedEnv::new(robot, config) {
-                                env.reset(1);
-                                for _ in 0..5 {
-                                    env.step(&[0.1; 12]);
-                                }
-                            }
-                        }
-                    }
-                    true
-                });
-                match r {
-                    Ok(ok) => outcomes[ok as usize] += 1,
+                match std::panic::catch_unwind(|| loads_and_steps(path, &m, &options)) {
+                    Ok(loaded) => outcomes[loaded as usize] += 1,
                     Err(_) => {
                         let _ = std::panic::take_hook();
                         let why = LAST_PANIC.lock().unwrap().clone();
-                        let _ =
-                            std::fs::write(std::env::temp_dir().join("kestrel-mutation.urdf"), &m);
-                        panic!("panic on a mutation of {f}: {why}\n{m}")
+                        let kept = keep_mutation(&m);
+                        panic!("panic on a mutation of {f} ({kept}): {why}")
                     }
                 }
             }
         }
     }
     let _ = std::panic::take_hook();
+    outcomes
+}
+
+/// Whether `text` loads; a four-legged result is also simulated for a few steps.
+fn loads_and_steps(path: &str, text: &str, options: &LoadOptions) -> bool {
+    let Ok(model) = urdf::load_str(path, text, options) else {
+        return false;
+    };
+    let report = urdf::RobotReport::from_model(&model);
+    if report.legs.len() == 4 {
+        // The simulation must cope too: build it and take a few steps.
+        let mut config = QuadrupedConfig::default();
+        config.servo.effort_nm = Some(1.0);
+        config.servo.velocity_rad_s = Some(6.0);
+        if let Ok(robot) = QuadrupedRobot::from_model(model, &config) {
+            if let Ok(mut env) = QuadrupedEnv::new(robot, config) {
+                env.reset(1);
+                for _ in 0..5 {
+                    env.step(&[0.1; 12]);
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Saves a mutation that panicked, for a rerun by hand; says where (or the text itself).
+fn keep_mutation(text: &str) -> String {
+    let kept = tempfile::Builder::new()
+        .prefix("kestrel-mutation-")
+        .suffix(".urdf")
+        .tempfile()
+        .and_then(|mut file| {
+            std::io::Write::write_all(&mut file, text.as_bytes())?;
+            file.keep().map_err(|e| e.error)
+        });
+    match kept {
+        Ok((_, path)) => format!("saved as {}", path.display()),
+        Err(e) => format!("not saved ({e}):\n{text}\n"),
+    }
+}
+
+#[test]
+fn mutated_corpus_never_panics() {
+    let relative = FILES.map(|f| format!("urdf-corpus/{f}"));
+    let Some(corpus) = kestrel_test_data::files(&relative.each_ref().map(String::as_str)) else {
+        return;
+    };
+    let corpus: Vec<String> = corpus.iter().map(|p| p.display().to_string()).collect();
+    let outcomes = assert_mutations_never_panic(&corpus);
+    assert!(outcomes[0] > 0 && outcomes[1] > 0, "{outcomes:?}");
+}
+
+#[test]
+fn mutated_industrial_quadruped_never_panics() {
+    // The project's own description in the real-world idioms (KDL root, rotors, huge limits).
+    let industrial = format!(
+        "{}/../../assets/industrial_quadruped.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let outcomes = assert_mutations_never_panic(&[industrial]);
     assert!(outcomes[0] > 0 && outcomes[1] > 0, "{outcomes:?}");
 }

@@ -311,11 +311,11 @@ mod tests {
     #[test]
     fn penalties_scale_with_the_robot_by_equal_froude_number() {
         let env = QuadrupedConfig::default();
-        let a1 = format!(
-            "{}/../../../shared/urdf-corpus/unitree_a1.urdf",
+        let industrial = format!(
+            "{}/../../assets/industrial_quadruped.urdf",
             env!("CARGO_MANIFEST_DIR")
         );
-        let robot = QuadrupedRobot::load(&a1, &env).unwrap();
+        let robot = QuadrupedRobot::load(&industrial, &env).unwrap();
         let legs = f64::from(robot.legs.leg_length());
         let scaled = GaitObjective::new(
             robot.clone(),
@@ -326,7 +326,7 @@ mod tests {
         assert!((scaled.speed_scale() - (legs / 0.1301).sqrt()).abs() < 1e-6);
         assert!(
             scaled.speed_scale() > 1.5,
-            "the A1's legs are over twice the Aibo's"
+            "the industrial quadruped's legs are over twice the Aibo's"
         );
         let as_given = GaitObjective::new(
             robot,
