@@ -4,8 +4,6 @@
 
 use crate::common::{kestrel, stderr};
 
-use std::path::Path;
-
 /// Runs `kestrel hover` on a config with `body` (and `extra` arguments) in a temporary
 /// directory of its own; asserts exit code 2, a one-message error with each of `expected`, no
 /// panic and no run directory. Returns the message.
@@ -282,6 +280,10 @@ fn unusable_method_is_refused_before_the_run_starts() {
     // lr-action needs an objective that explores with a Gaussian policy (noise on the
     // actions). The gait's does not, so a gait search with it must be refused before anything
     // runs or is written, whether the method comes from the file or from --set.
+    // The config lies in a temporary directory: it names the bundled Aibo by its full path.
+    let aibo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/aibo.urdf");
+    let aibo = toml::Value::String(aibo.to_str().unwrap().to_owned());
+    let gait = format!("task = \"gait\"\n[robot]\nurdf = {aibo}\n");
     let expected = [
         "search.method",
         "lr-action",
@@ -291,15 +293,15 @@ fn unusable_method_is_refused_before_the_run_starts() {
     let message = refused_by(
         "gait",
         "lr-action-file",
-        "task = \"gait\"\n[search]\nmethod = \"lr-action\"\n",
+        &format!("{gait}[search]\nmethod = \"lr-action\"\n"),
         &[],
         &expected,
     );
-    assert!(message.contains("c.toml:3:"), "{message}");
+    assert!(message.contains("c.toml:5:"), "{message}");
     let message = refused_by(
         "gait",
         "lr-action-set",
-        "task = \"gait\"\n",
+        &gait,
         &["--set", "search.method=\"lr-action\""],
         &expected,
     );

@@ -6,14 +6,16 @@
 
 use crate::common::{kestrel, stderr};
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// Chromium on the `PATH` (Debian names it `chromium`, others `chromium-browser`).
 fn chromium() -> Option<PathBuf> {
-    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
-        .iter()
-        .map(PathBuf::from)
-        .find(|p| p.exists())
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| ["chromium", "chromium-browser"].map(|name| dir.join(name)))
+        .find(|p| p.is_file())
 }
 
 /// Shares of the shot's pixels in the replay's warm body colour (orange: red well above
@@ -66,7 +68,12 @@ fn screenshot(page: &Path, dir: &Path) -> Option<PathBuf> {
             std::env::var("KESTREL_REQUIRE_CHROMIUM").as_deref() != Ok("1"),
             "chromium is required (KESTREL_REQUIRE_CHROMIUM=1) but not installed"
         );
-        eprintln!("chromium not installed: rendering check skipped");
+        // Straight to the process's stderr, past the harness's capture: a skip is seen.
+        let test = std::thread::current().name().unwrap_or("a test").to_owned();
+        let _ = writeln!(
+            std::io::stderr(),
+            "skipped: {test}: the rendering check (needs chromium on the PATH; .ci/run installs it)"
+        );
         return None;
     };
     let shot = dir.join("shot.png");

@@ -2,7 +2,7 @@
 //!
 //! The repository ships only files kestrel wrote itself. Tests over published robot
 //! descriptions (the real-world URDF corpus, MuJoCo Menagerie MJCF files) read them from one
-//! directory named by [`VAR`] (`KESTREL_TEST_DATA`), laid out as
+//! directory named by [`VAR`] (`KESTREL_TEST_DATA`, an absolute path), laid out as
 //!
 //! ```text
 //! $KESTREL_TEST_DATA/urdf-corpus/unitree_a1.urdf
@@ -71,9 +71,22 @@ pub fn files(relative: &[&str]) -> Option<Vec<PathBuf>> {
 
 /// The test-data directory itself, or `None` (after printing the skip line) when [`VAR`] is
 /// unset; `needs` names what the caller reads from it, for that line.
+///
+/// # Panics
+/// When [`VAR`] is a relative path, or when [`REQUIRE_VAR`] is set and [`VAR`] is not.
 pub fn root(needs: &str) -> Option<PathBuf> {
     match std::env::var_os(VAR).filter(|v| !v.is_empty()) {
-        Some(dir) => Some(PathBuf::from(dir)),
+        Some(dir) => {
+            // Cargo runs each test binary in its own package's directory, so a relative path
+            // would name a different directory for each crate.
+            let dir = PathBuf::from(dir);
+            assert!(
+                dir.is_absolute(),
+                "{VAR}={} is relative: give an absolute path",
+                dir.display()
+            );
+            Some(dir)
+        }
         None => {
             let required = std::env::var_os(REQUIRE_VAR).is_some_and(|v| !v.is_empty());
             assert!(
