@@ -1,5 +1,5 @@
 //! The crates as a library user meets them: physics checked against independent references,
-//! and the README's library example built in a crate of its own.
+//! and the book's library example built in a crate of its own.
 
 mod episode_length;
 mod hover_physics;

@@ -1,15 +1,15 @@
-//! The README's "Use as a library" program compiles and runs from a new crate that depends
-//! on the three crates by path.
+//! The book's "Use as a library" program (docs/src/library.md) compiles and runs from a new
+//! crate that depends on the three crates by path.
 
 use std::path::Path;
 use std::process::Command;
 
-/// The first ```rust block after the "## Use as a library" heading.
+/// The first ```rust block after the "# Use as a library" heading.
 fn readme_program(readme: &str) -> String {
     let section = readme
-        .split("## Use as a library")
+        .split("# Use as a library")
         .nth(1)
-        .expect("README has a \"Use as a library\" section");
+        .expect("docs/src/library.md has a \"Use as a library\" heading");
     let start = section.find("```rust\n").expect("a rust block") + "```rust\n".len();
     let end = start + section[start..].find("\n```").expect("the block ends");
     section[start..end].to_owned()
@@ -18,7 +18,8 @@ fn readme_program(readme: &str) -> String {
 #[test]
 fn readme_library_example_builds_and_runs_in_a_new_crate() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let program = readme_program(&std::fs::read_to_string(root.join("README.md")).unwrap());
+    let program =
+        readme_program(&std::fs::read_to_string(root.join("docs/src/library.md")).unwrap());
     let dir = std::env::temp_dir().join(format!("kestrel-readme-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("src")).unwrap();
