@@ -33,12 +33,16 @@ fn readme_library_example_builds_and_runs_in_a_new_crate() {
              kestrel-policies = {{ path = \"{}\" }}\n\
              kestrel-optim = {{ path = \"{}\" }}\n\n\
              [workspace]\n\n\
+             # kestrel's patched rapier, as the book tells a crate of its own to use it\n\
+             # (offline, crates.io's rapier3d may not be in the registry cache).\n\
+             [patch.crates-io]\nrapier3d = {{ path = \"{}\" }}\n\n\
              # Simulation needs optimisation; this matches kestrel's own test profile so the\n\
              # dependencies already built for kestrel's tests are reused.\n\
              [profile.dev]\nopt-level = 3\n",
             crate_path("sim"),
             crate_path("policies"),
-            crate_path("optim")
+            crate_path("optim"),
+            root.join("vendor/rapier3d").display()
         ),
     )
     .unwrap();
