@@ -10,7 +10,11 @@
 //! It loads, by default and with a warning wherever it interprets, the idioms of the
 //! descriptions ROS tools, MuJoCo, PyBullet, Drake and Pinocchio load: mass and inertia are
 //! judged per rigid body (links merged across fixed joints, so a massless KDL root with the
-//! mass on a fixed child is fine); limits of +-1e16 mean unlimited; massless, shapeless leaf
+//! mass on a fixed child is fine, and so is a sensor link's non-physical inertia inside a
+//! body whose merged inertia is physical); a link below 1e-4 of its body's mass contributes
+//! its mass and none of its placeholder inertia (the all-`1e-6` KDL root); a body whose
+//! inertia misses the triangle inequality by at most 10% (a CAD export's rounding) is moved
+//! to the nearest physical inertia, beyond that refused unless [`LoadOptions::repair`]; limits of +-1e16 mean unlimited; massless, shapeless leaf
 //! links on hinges (motor rotors) are folded into their parents; tool-specific extension
 //! elements (`<drake:...>`) and `<loop_joint>` are skipped.
 
@@ -40,7 +44,8 @@ pub(crate) use legs::rigid_groups;
 #[serde(default, deny_unknown_fields)]
 pub struct LoadOptions {
     /// Repair what can be repaired instead of refusing it, with a warning each: non-positive
-    /// masses, non-physical inertias (recomputed from the collision geometry), degenerate
+    /// masses, non-physical inertias (recomputed from the collision geometry; misses of the
+    /// triangle inequality up to 10% are balanced without it), degenerate
     /// shapes (dropped), negative damping. NaN in a pose is never repaired.
     pub repair: bool,
     /// Replace implausible inertias (radius of gyration far beyond the link's size) by ones

@@ -101,14 +101,59 @@ pub(crate) fn implausibility(inertial: &Inertial, size: Real, what: &str) -> Opt
     })
 }
 
-/// Whether some mass distribution has this (symmetric) inertia: principal moments
-/// non-negative, each at most the sum of the other two. Point masses, rods and plates
-/// qualify although their inertia is not positive definite.
-pub(crate) fn is_mass_distribution(inertia: Matrix) -> bool {
+/// Whether the (symmetric) inertia has no negative principal moment. Such a tensor may still
+/// miss the triangle inequality (a sensor's CAD slip, a placeholder): whether that matters is
+/// judged on the rigid body it belongs to. A negative moment is no mass distribution's.
+pub(crate) fn is_positive_semidefinite(inertia: Matrix) -> bool {
+    // Every principal minor non-negative (Sylvester's criterion for semi-definiteness), each
+    // to a tolerance of its degree: the eigen decomposition clamps negative moments to zero,
+    // so it cannot tell.
+    let a = inertia.to_cols_array_2d();
+    let scale = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+    let tol = 1e-6;
+    let minor = |i: usize, j: usize| a[i][i] * a[j][j] - a[i][j] * a[j][i];
+    (0..3).all(|i| a[i][i] >= -tol * scale)
+        && [(0, 1), (0, 2), (1, 2)]
+            .iter()
+            .all(|&(i, j)| minor(i, j) >= -tol * scale * scale)
+        && inertia.determinant() >= -tol * scale * scale * scale
+}
+
+/// The largest relative miss of the triangle inequality the loader balances by default:
+/// `(largest - (sum of the other two)) / largest` up to 10%. CAD exports miss it by a few
+/// percent (rounded products of inertia, a part's density changed after export); a miss
+/// beyond this is a different tensor, not a rounding slip, and is refused.
+pub(crate) const BALANCE_MARGIN: Real = 0.10;
+
+/// How far a positive semi-definite inertia misses the triangle inequality, relative to its
+/// largest principal moment: 0 where it holds.
+pub(crate) fn triangle_miss(inertia: Matrix) -> Real {
     let p = principal_moments(inertia);
-    let tol = 1e-6 * (p.x.abs() + p.y.abs() + p.z.abs());
-    p.min_element() >= -tol
-        && p.x <= p.y + p.z + tol
-        && p.y <= p.x + p.z + tol
-        && p.z <= p.x + p.y + tol
+    let largest = p.max_element();
+    if largest <= 0.0 {
+        return 0.0;
+    }
+    ((largest - (p.x + p.y + p.z - largest)) / largest).max(0.0)
+}
+
+/// The nearest inertia (in the Frobenius norm) whose principal moments satisfy the triangle
+/// inequality, and the change made to get there (add it to the tensor).
+///
+/// The set of such tensors depends on the principal moments alone and is convex, so the
+/// nearest one keeps the principal axes (Lewis, on spectral sets) and its moments are the
+/// Euclidean projection of `(a, b, c)`, `c` the largest, onto `c <= a + b`: each moment moves
+/// by a third of the excess, `a` and `b` up, `c` down. Mass and centre of mass are unchanged.
+pub(crate) fn nearest_physical(inertia: Matrix) -> Matrix {
+    let props = MassProperties::with_inertia_matrix(Vector::ZERO, 1.0, inertia);
+    let p = props.principal_inertia();
+    let largest = p.max_element();
+    let excess = largest - (p.x + p.y + p.z - largest);
+    if excess <= 0.0 {
+        return Matrix::ZERO;
+    }
+    let third = excess / 3.0;
+    let shift = |moment: Real| if moment == largest { -third } else { third };
+    let delta = Vector::new(shift(p.x), shift(p.y), shift(p.z));
+    let r = Matrix::from_quat(props.principal_inertia_local_frame);
+    r * Matrix::from_diagonal(delta) * r.transpose()
 }

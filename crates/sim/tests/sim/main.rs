@@ -2,5 +2,6 @@
 
 mod quadruped_env;
 mod urdf_corpus;
+mod urdf_idioms;
 mod urdf_mutations;
 mod urdf_validation;

@@ -12,6 +12,8 @@ use super::super::model::{Inertial, Joint, JointKind, Shape, groups_joined_by};
 use super::mass::WrittenMass;
 use super::{Ctx, LinkDraft};
 
+mod balance;
+
 /// Each link's mass properties, judged with the rigid body it belongs to.
 pub(super) fn judge(
     ctx: &mut Ctx,
@@ -94,7 +96,9 @@ impl<'a> Body<'a> {
     fn judge(&self, ctx: &mut Ctx) -> Result<Vec<(usize, Option<Inertial>)>, UrdfError> {
         let mut members = self.written(ctx);
         self.settle_zero_masses(ctx)?;
+        self.settle_negligible(ctx, &mut members);
         self.settle_degenerate_inertias(ctx, &mut members)?;
+        self.balance_triangle(ctx, &mut members)?;
         for m in members.iter_mut().filter(|m| !m.settled) {
             if let Some(inertial) = m.inertial {
                 m.inertial = Some(self.judge_plausibility(ctx, m, inertial));
@@ -194,15 +198,23 @@ impl<'a> Body<'a> {
         Ok(())
     }
 
-    /// Inertias that are not positive definite (a point mass, a rod): accepted where the
-    /// merged body's inertia is, else refused (or, repair, recomputed).
+    /// Inertias that are not physical (a point mass, a rod, a sensor's CAD slip): accepted
+    /// where the merged body's inertia is physical; left to [`Self::balance_triangle`] where
+    /// what is wrong with the body is the triangle inequality alone; else refused (or,
+    /// repair, recomputed).
     fn settle_degenerate_inertias(
         &self,
         ctx: &mut Ctx,
         members: &mut [Member],
     ) -> Result<(), UrdfError> {
-        let merged = self.merged_defect(members);
-        for m in members.iter_mut() {
+        let merged = self.merged(members);
+        let merged_moments = merged.principal_inertia();
+        let merged_definite = merged_moments.min_element()
+            > 1e-6 * (merged_moments.x + merged_moments.y + merged_moments.z);
+        let merged_physical = merged_definite
+            && inertia::inertia_defect(merged.reconstruct_inertia_matrix()).is_none();
+        let several = self.members.len() > 1;
+        for m in members.iter_mut().filter(|m| !m.settled) {
             let WrittenMass::Tensor {
                 inertial,
                 degenerate: Some(defect),
@@ -211,36 +223,45 @@ impl<'a> Body<'a> {
                 continue;
             };
             let el = format!("link \"{}\" > inertial > inertia", self.links[m.link].name);
-            match &merged {
-                None if self.members.len() > 1 => ctx.warn_link(
+            let own = inertia::principal_moments(inertial.inertia);
+            let own_definite = own.min_element() > 1e-6 * (own.x + own.y + own.z);
+            if several && merged_physical {
+                ctx.warn_link(
                     m.link,
                     format!(
-                        "{el}: {defect}; accepted, as the rigid body of links fixed to \"{}\" has a positive definite inertia",
+                        "{el}: {defect}; accepted, as the rigid body of links fixed to \"{}\" has a physical inertia",
                         self.links[self.head].name
                     ),
-                ),
-                _ if !ctx.options.repair => {
-                    return Err(ctx.invalid(
-                        el,
-                        format!(
-                            "{defect}{}; expected a physical inertia (or use repair)",
-                            self.merged_note(merged.as_deref())
-                        ),
-                    ));
-                }
-                _ => {
-                    let recomputed =
-                        self.recompute(ctx, m.link, &m.extent, inertial.mass, defect);
-                    m.inertial = Some(recomputed);
-                    m.settled = true;
-                }
+                );
+                // What is simulated is the body's inertia: the link is judged no further.
+                m.settled = true;
+            } else if own_definite || (several && merged_definite) {
+                // Only the triangle inequality is missed: judged on the body, next.
+            } else if !ctx.options.repair {
+                let note = (!merged_definite).then(|| {
+                    format!(
+                        "principal moments {:.3e}, {:.3e}, {:.3e}",
+                        merged_moments.x, merged_moments.y, merged_moments.z
+                    )
+                });
+                return Err(ctx.invalid(
+                    el,
+                    format!(
+                        "{defect}{}; expected a physical inertia (or use repair)",
+                        self.merged_note(note.as_deref())
+                    ),
+                ));
+            } else {
+                let recomputed = self.recompute(ctx, m.link, &m.extent, inertial.mass, defect);
+                m.inertial = Some(recomputed);
+                m.settled = true;
             }
         }
         Ok(())
     }
 
-    /// Why the merged inertia of the members is not positive definite, if it is not.
-    fn merged_defect(&self, members: &[Member]) -> Option<String> {
+    /// The merged mass properties of the members, in the head frame.
+    fn merged(&self, members: &[Member]) -> MassProperties {
         let mut total = MassProperties::default();
         for m in members {
             if let Some(i) = m.inertial {
@@ -248,10 +269,7 @@ impl<'a> Body<'a> {
                     .transform_by(&self.pose[m.link]);
             }
         }
-        let p = total.principal_inertia();
-        let tol = 1e-6 * (p.x + p.y + p.z);
-        (p.min_element() <= tol)
-            .then(|| format!("principal moments {:.3e}, {:.3e}, {:.3e}", p.x, p.y, p.z))
+        total
     }
 
     /// For a refusal: that merging did not help, where there was something to merge.

@@ -22,8 +22,10 @@ pub(super) enum WrittenMass {
     Tensor {
         /// The mass properties.
         inertial: Inertial,
-        /// Why the inertia is not positive definite, where it is not (a point mass, a rod):
-        /// acceptable inside a rigid body whose merged inertia is.
+        /// Why the inertia is not physical, where it is not: not positive definite (a point
+        /// mass, a rod), or missing the triangle inequality. Judged with the rigid body: fine
+        /// inside one whose merged inertia is physical, or on a link of negligible mass;
+        /// balanced where the body's inertia misses the triangle inequality by a little.
         degenerate: Option<String>,
     },
     /// To be recomputed from the collision geometry at `mass` (repair), because of `why`.
@@ -83,7 +85,9 @@ pub(super) fn read_inertial(ctx: &Ctx, link: &urdf_rs::Link) -> Result<WrittenMa
     let matrix = symmetric_matrix(&i.inertia);
     let degenerate = inertia::inertia_defect(matrix);
     if let Some(defect) = &degenerate {
-        if !inertia::is_mass_distribution(matrix) {
+        // Only a negative moment is the link's own fault: a miss of the triangle inequality
+        // (a camera's CAD slip, the all-1e-6 placeholder) is judged with its rigid body.
+        if !inertia::is_positive_semidefinite(matrix) {
             return refuse_or_repair(
                 ctx,
                 format!("{el} > inertia"),
