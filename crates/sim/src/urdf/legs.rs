@@ -341,14 +341,15 @@ fn hinges_out(model: &RobotModel, head: &[usize], h: usize) -> Vec<usize> {
         .collect()
 }
 
-/// The three hinges of the leg starting with hinge `j0`, if it is one: each group after a
-/// hinge has exactly one hinge out, the third none.
-fn hinge_chain(model: &RobotModel, head: &[usize], j0: usize) -> Option<[usize; 3]> {
+/// The hinges of the unbranched chain starting with hinge `j0`, body outwards: each group
+/// after a hinge has at most one hinge out, the last none. `None` where it branches or runs
+/// longer than three.
+fn hinge_path(model: &RobotModel, head: &[usize], j0: usize) -> Option<Vec<usize>> {
     let mut chain = vec![j0];
     let mut h = model.joints[j0].child;
     loop {
         match hinges_out(model, head, h).as_slice() {
-            [] => break,
+            [] => return Some(chain),
             [next] if chain.len() < 3 => {
                 chain.push(*next);
                 h = model.joints[*next].child;
@@ -356,7 +357,11 @@ fn hinge_chain(model: &RobotModel, head: &[usize], j0: usize) -> Option<[usize; 
             _ => return None,
         }
     }
-    <[usize; 3]>::try_from(chain).ok()
+}
+
+/// The three hinges of the leg starting with hinge `j0`, if it is one.
+fn hinge_chain(model: &RobotModel, head: &[usize], j0: usize) -> Option<[usize; 3]> {
+    <[usize; 3]>::try_from(hinge_path(model, head, j0)?).ok()
 }
 
 /// The kinematics and foot of the leg made of hinges `js`.
@@ -408,7 +413,8 @@ fn keep_four(
     let found = candidates.len();
     if found < 4 {
         return Err(NotAQuadruped(format!(
-            "found {found} leg(s) of three actuated joints from the base to a foot; a quadruped needs 4"
+            "found {found} leg(s) of three actuated joints from the base to a foot{}; a quadruped needs 4",
+            two_joint_note(model)
         )));
     }
     if found > 4 {
@@ -424,6 +430,25 @@ fn keep_four(
         candidates.truncate(4);
     }
     Ok(())
+}
+
+/// For a refusal: the chains of two hinges from the base (hip pitch and knee, without
+/// abduction), which are legs too but not of the three joints the simulation drives.
+fn two_joint_note(model: &RobotModel) -> String {
+    let (head, _) = rigid_groups(model);
+    let two: Vec<&str> = hinges_out(model, &head, model.root)
+        .into_iter()
+        .filter(|&j0| hinge_path(model, &head, j0).is_some_and(|c| c.len() == 2))
+        .map(|j0| model.joints[j0].name.as_str())
+        .collect();
+    if two.is_empty() {
+        return String::new();
+    }
+    format!(
+        " and {} of two (starting at {two:?}: hip pitch and knee, no abduction), which kestrel \
+         does not simulate yet",
+        two.len()
+    )
 }
 
 /// The walking direction in the base frame, as configured or found.
