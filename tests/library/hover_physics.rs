@@ -133,7 +133,7 @@ fn rapier_matches_the_published_model_as_published_within_2_cm_over_60_s() {
             reference_positions(&config, steps, Order::Explicit, published_weak_baseline);
         let rapier = rapier_positions(&config, steps);
         let worst = worst_difference(&published, &rapier);
-        // Printed for the README (`--nocapture`).
+        // Printed for the book (`--nocapture`).
         println!("{integrator:?}: worst difference from the published model: {worst:.2e} m");
         assert!(worst < 0.02, "{integrator:?}: {worst} m");
         // The flight is not trivial: the controller really moves the helicopter back.

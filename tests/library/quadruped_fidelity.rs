@@ -1,8 +1,8 @@
 //! The quadruped's shipped simulator settings against a fine reference.
 //!
 //! `configs/gait.toml` (and `QuadrupedConfig::default()`) step rapier at dt 0.005 with one
-//! solver iteration: 1.8x fewer instructions per step than two iterations (README
-//! "Performance"). These tests are what makes that honest: standing height and 10 s trot
+//! solver iteration: 1.8x fewer instructions per step than two iterations (the book's
+//! performance chapter). These tests are what makes that honest: standing height and 10 s trot
 //! distance must stay within 5% of a reference at dt 0.002 with 4 solver iterations (control
 //! period, servo model, the gait's target speed limit and everything else the same). The
 //! comparisons are of fixed deterministic scenarios (one each; on rough ground, the mean of
@@ -115,7 +115,7 @@ fn assert_close(what: &str, shipped: f32, reference: f32) {
 
 fn assert_within(what: &str, shipped: f32, reference: f32, tolerance: f32) {
     let error = (shipped - reference) / reference;
-    // Printed for README "Performance" (`--nocapture`).
+    // Printed for the book's performance chapter (`--nocapture`).
     println!(
         "{what}: {shipped:.4} vs {reference:.4} ({:+.1}%)",
         100.0 * error

@@ -65,7 +65,7 @@ impl Default for GaitLocus {
     /// A deliberately poor but stable trot for the ERS-210-sized Aibo (about 0.1 m/s): short
     /// strides, low steps and a long stance, at a quick step. Quick rather than slow because
     /// a fast trot is reached from a quick one: from a 0.4 or 0.5 s period the search ends in
-    /// a slow, long-strided trot on some seeds (README "## Gait").
+    /// a slow, long-strided trot on some seeds (docs/src/gait.md).
     fn default() -> Self {
         Self {
             front_locus_height: 0.015,

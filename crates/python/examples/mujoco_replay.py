@@ -1,6 +1,6 @@
 """Replays a gait in MuJoCo and in kestrel, and prints both engines' speed, falls, saturation.
 
-A sim-to-sim check (issue 15): a gait that only walks in rapier exploits the simulator. Both
+A sim-to-sim check: a gait that only walks in rapier exploits the simulator. Both
 engines walk the same joint-target trajectory (kestrel's open-loop gait controller) through
 the same servo model, gains, damping, armature, friction and time step, on flat ground
 (``kestrel_rl.mujoco`` says what is shared and what differs). Without ``--params`` it

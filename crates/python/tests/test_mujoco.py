@@ -13,9 +13,9 @@ Those figures are from the servo model and gaits of that time (kp 12, kd 0.1, on
 no velocity reference or target speed limit). With today's (derived gains, the velocity
 reference, targets held to half the no-load speed) the 8 s walks at friction 0.85 give: the
 default gait 0.0977 m/s in kestrel, MuJoCo/kestrel 0.983, saturation 5.4% and 3.7%; the
-default config's seed-1 gait (LEARNED_GAIT below) 0.5575 m/s, 0.916, 10.1% and 8.0% (README,
-"Gait"). The tolerances leave a margin around those; the speed bar for the learned gait is
-issue 15's (at least 85% of kestrel's speed).
+default config's seed-1 gait (LEARNED_GAIT below) 0.5575 m/s, 0.916, 10.1% and 8.0%
+(docs/src/gait.md). The tolerances leave a margin around those; the speed bar for the learned
+gait is at least 85% of kestrel's speed.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-//! The scaling model of the README's "On a cluster": one search iteration's predicted time
+//! The scaling model of the book's "On a cluster" (docs/src/cluster.md): one search iteration's predicted time
 //! on P single-threaded ranks, from what a distributed benchmark iteration measured.
 //!
 //! An iteration is rank 0's own work (root-only, while the other ranks wait) plus its
@@ -7,7 +7,7 @@
 //! times the measured seconds per step: a fallen gait rollout is short, so blocks are
 //! uneven) plus the batch's message cost. The message cost is the one measured on this
 //! machine's ranks, grown with log2 P, as a broadcast and gather tree grows: a network's
-//! latency instead of shared memory would raise it, which the README discusses.
+//! latency instead of shared memory would raise it, which the book's cluster chapter discusses.
 
 use kestrel_mpi::wire::block;
 use serde_json::{Value, json};
@@ -26,7 +26,7 @@ pub struct Measured<'a> {
     pub batches: &'a [Vec<u64>],
 }
 
-/// The core counts the README predicts for.
+/// The core counts the book's cluster chapter predicts for.
 pub const CORES: [usize; 3] = [16, 64, 512];
 
 impl Measured<'_> {
