@@ -17,6 +17,7 @@ use kestrel_sim::helicopter::{HoverAction, HoverObservation};
 use serde::{Deserialize, Serialize};
 
 use crate::hover_class::HoverClass;
+use crate::hover_generic;
 
 /// The parameters' names, th1 to th12 in order.
 pub const HOVER_PARAM_NAMES: [&str; 12] = [
@@ -159,31 +160,7 @@ impl HoverController {
     /// ([`HOVER_PARAM_CONTROL`]), before clipping. Being linear in the parameters, this is
     /// also the gradient of the unclipped controls with respect to them.
     pub fn features(&self, obs: &HoverObservation) -> [f64; 12] {
-        let [u, v, w] = obs.body_velocity;
-        let [ex, ey, ez] = obs.body_position_error;
-        let [p, q, r] = obs.body_rate;
-        let n = rotation_vector_to_level(obs.quaternion_xyz);
-        let pos = |e: f64| (-e).clamp(-self.config.position_limit_m, self.config.position_limit_m);
-        let vel = |e: f64| {
-            e.clamp(
-                -self.config.velocity_limit_m_s,
-                self.config.velocity_limit_m_s,
-            )
-        };
-        [
-            pos(ez),
-            w,
-            pos(ex),
-            vel(u),
-            q,
-            n[1],
-            pos(ey),
-            vel(v),
-            p,
-            n[0],
-            r,
-            n[2],
-        ]
+        hover_generic::lecture_features(&self.config, &obs.into())
     }
 
     /// The controls for `obs`, each clipped to [-1, 1].
@@ -209,14 +186,7 @@ impl HoverController {
 /// The rotation vector (axis times angle, body frame) that takes the attitude with
 /// quaternion vector part `q_xyz` (w >= 0) back to level and facing north.
 pub fn rotation_vector_to_level(q_xyz: [f64; 3]) -> [f64; 3] {
-    let s = (q_xyz[0].powi(2) + q_xyz[1].powi(2) + q_xyz[2].powi(2)).sqrt();
-    if s < 1e-12 {
-        return q_xyz.map(|c| -2.0 * c);
-    }
-    let w = (1.0 - s * s).max(0.0).sqrt();
-    let angle = 2.0 * s.atan2(w);
-    // The attitude's axis is the same in body and world axes; going back reverses it.
-    q_xyz.map(|c| -c / s * angle)
+    hover_generic::rotation_vector_to_level(q_xyz)
 }
 
 impl Policy<HoverObservation, HoverAction> for HoverController {

@@ -24,6 +24,7 @@ use kestrel_sim::Policy;
 use kestrel_sim::helicopter::{HoverAction, HoverObservation};
 
 use crate::hover::{HOVER_PARAM_CONTROL, HoverController, HoverControllerConfig};
+use crate::hover_generic;
 
 /// Which control each parameter drives: the lecture's 12, then collective, elevator and
 /// aileron for the three integrals.
@@ -39,9 +40,6 @@ pub const INTEGRAL_PARAM_CONTROL: [usize; 15] = {
     c[14] = 0;
     c
 };
-
-/// Where the integrated errors are among the lecture's features: z* - z, x* - x, y* - y.
-const INTEGRATED_FEATURES: [usize; 3] = [0, 2, 6];
 
 /// The 15-parameter controller; see the [module docs](self).
 ///
@@ -97,9 +95,7 @@ impl IntegralHoverController {
     /// (the gradient of those controls with respect to the parameters).
     pub fn advance(&mut self, obs: &HoverObservation, features: &mut [f64; 15]) -> HoverAction {
         let lecture = self.proportional.features(obs);
-        for (i, &k) in self.integrals.iter_mut().zip(&INTEGRATED_FEATURES) {
-            *i = (*i + self.dt * lecture[k]).clamp(-self.limit, self.limit);
-        }
+        hover_generic::integrate(&mut self.integrals, &lecture, self.dt, self.limit);
         features[..12].copy_from_slice(&lecture);
         features[12..].copy_from_slice(&self.integrals);
         let mut out = self.proportional.unclipped(obs);

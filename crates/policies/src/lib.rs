@@ -17,6 +17,7 @@
 pub mod gait;
 pub mod hover;
 pub mod hover_class;
+pub mod hover_generic;
 pub mod hover_integral;
 pub mod ik;
 
@@ -29,6 +30,7 @@ pub use hover_class::{
     HoverClass, HoverPolicy, INTEGRAL_INITIAL, INTEGRAL_PARAM_NAMES, INTEGRAL_PARAM_SCALE,
     MAX_HOVER_PARAMS,
 };
+pub use hover_generic::GenericHoverPolicy;
 pub use hover_integral::{INTEGRAL_PARAM_CONTROL, IntegralHoverController};
 pub use ik::{IkSolution, LegIk};
 pub use kestrel_sim::Policy;

@@ -13,6 +13,7 @@
 
 #![warn(missing_docs)]
 
+pub mod autodiff;
 pub mod env;
 pub mod helicopter;
 mod pool;

@@ -3,6 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use kestrel_config::KeyError;
+
+use crate::autodiff::Scalar;
 use kestrel_config::check::{finite, non_negative, positive};
 
 /// Everything that defines the hover environment except the airframe's URDF.
@@ -189,26 +191,28 @@ impl XCellModel {
     ///
     /// `body_vel` and `body_rate` are (u, v, w) and (p, q, r); `body_wind` is the wind in the
     /// body frame; `action` is (aileron, elevator, rudder, collective), already clipped.
-    pub fn accelerations(
+    /// Generic over the scalar so that the analytic gradient differentiates this very
+    /// function (in `f64` it is the environment's, bit for bit).
+    pub fn accelerations<S: Scalar>(
         &self,
-        body_vel: [f64; 3],
-        body_rate: [f64; 3],
-        body_wind: [f64; 3],
-        action: [f64; 4],
+        body_vel: [S; 3],
+        body_rate: [S; 3],
+        body_wind: [S; 3],
+        action: [S; 4],
         noise: &[f64; 6],
-    ) -> ([f64; 3], [f64; 3]) {
+    ) -> ([S; 3], [S; 3]) {
         let [u, v, w] = body_vel;
         let [p, q, r] = body_rate;
         let [a0, a1, a2, a3] = action;
         let linear = [
-            -self.u_drag * (u + body_wind[0]) + noise[0],
-            -self.v_drag * (v + body_wind[1]) + self.tail_side_accel + noise[1],
-            -self.w_drag * w + self.collective_gain * a3 + noise[2],
+            (u + body_wind[0]) * -self.u_drag + noise[0],
+            (v + body_wind[1]) * -self.v_drag + self.tail_side_accel + noise[1],
+            w * -self.w_drag + a3 * self.collective_gain + noise[2],
         ];
         let angular = [
-            -self.p_drag * p + self.aileron_gain * a0 + noise[3],
-            -self.q_drag * q + self.elevator_gain * a1 + noise[4],
-            -self.r_drag * r + self.rudder_gain * a2 + noise[5],
+            p * -self.p_drag + a0 * self.aileron_gain + noise[3],
+            q * -self.q_drag + a1 * self.elevator_gain + noise[4],
+            r * -self.r_drag + a2 * self.rudder_gain + noise[5],
         ];
         (linear, angular)
     }

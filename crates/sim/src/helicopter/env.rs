@@ -3,10 +3,12 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
+use super::airborne::{AirborneModel, AirborneState};
 use super::body::HelicopterBody;
 use super::config::{HoverEnvConfig, Integrator};
 use super::disturbance::{Gusts, Wind};
 use super::flight::{FlightState, HoverObservation};
+use super::rotation::Quat;
 use super::world::{HeliWorld, PhysicsPath};
 use crate::env::{Env, Step};
 use kestrel_config::KeyError;
@@ -173,6 +175,43 @@ impl HoverEnv {
             velocity: Vector3::new(f64::from(v.x), f64::from(v.y), f64::from(v.z)),
             body_rate: attitude.inverse() * world_rate,
             attitude,
+        }
+    }
+
+    /// This environment's airborne dynamics over any scalar (for the analytic gradient):
+    /// the same model, airframe, start, scenario streams and scoring.
+    pub fn airborne_model(&self) -> AirborneModel {
+        let pose = self.start_pose();
+        let (p, r) = (pose.translation, pose.rotation);
+        let attitude = UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+            f64::from(r.w),
+            f64::from(r.x),
+            f64::from(r.y),
+            f64::from(r.z),
+        ));
+        let rows = |m: &Matrix3<f64>| std::array::from_fn(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]);
+        let inverse = self
+            .inertia_kg_m2
+            .try_inverse()
+            .expect("the body's inertia is positive definite (checked when loaded)");
+        AirborneModel {
+            config: self.config.clone(),
+            inertia: rows(&self.inertia_kg_m2),
+            inv_inertia: rows(&inverse),
+            start: AirborneState {
+                position: [f64::from(p.x), f64::from(p.y), f64::from(p.z)],
+                velocity: [0.0; 3],
+                angvel: [0.0; 3],
+                attitude: Quat {
+                    w: attitude.w,
+                    x: attitude.i,
+                    y: attitude.j,
+                    z: attitude.k,
+                },
+            },
+            ground_limit_z: f64::from(self.world.ground_limit_z()),
+            crash_penalty_per_step: self.crash_penalty_per_step,
+            crash_tilt_cos: self.crash_tilt_cos,
         }
     }
 

@@ -162,6 +162,12 @@ impl HeliWorld {
         self.reach_m
     }
 
+    /// The world z of the centre of mass from which [`near_ground`](Self::near_ground)
+    /// holds at rest (its threshold before the substep's travel).
+    pub(crate) fn ground_limit_z(&self) -> f32 {
+        self.ground_z - self.reach_m - GROUND_MARGIN_M
+    }
+
     /// The pipeline's constraint solver iterations.
     pub(crate) fn solver_iterations(&self) -> usize {
         self.world.integration_parameters.num_solver_iterations
