@@ -25,6 +25,12 @@ pub enum OptimError {
          (this task's objective does not); use another method"
     )]
     NotExploring,
+    /// `analytic` was asked of an objective without an exact gradient.
+    #[error(
+        "search.method `analytic` needs an objective with an exact gradient (Differentiable); \
+         this task's objective has none: use another method"
+    )]
+    NotDifferentiable,
     /// The rayon thread pool could not be built.
     #[error("could not start {threads} worker threads: {message}")]
     ThreadPool {

@@ -11,7 +11,10 @@
 //! Ray) implements the same trait; it needs the same objectives on every process, which is
 //! why objectives are pure functions of a config that every process can build.
 
-use crate::{ExploredRollout, ExploringObjective, Objective, OptimError, Rollout, RolloutStatus};
+use crate::{
+    Differentiable, ExploredRollout, ExploringObjective, Objective, OptimError, Rollout,
+    RolloutStatus,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -125,6 +128,28 @@ pub trait Evaluator: Sync {
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
     );
+
+    /// One exact gradient of `params` per seed, in seed order: each scenario's rollout and
+    /// return gradient (`objective.dim()` values per seed, row-major, in `gradients`).
+    ///
+    /// The default runs them one after another on the calling thread; an evaluator with
+    /// workers overrides it.
+    fn gradients(
+        &self,
+        objective: &dyn Differentiable,
+        params: &[f64],
+        seeds: &[u64],
+        gradients: &mut Vec<f64>,
+    ) -> Vec<Rollout> {
+        let dim = objective.dim();
+        gradients.clear();
+        gradients.resize(seeds.len() * dim, 0.0);
+        seeds
+            .iter()
+            .zip(gradients.chunks_mut(dim))
+            .map(|(&seed, out)| objective.gradient(params, seed, out))
+            .collect()
+    }
 
     /// Score `params` on `seeds` (held-out evaluation, or the current iterate).
     fn evaluate(&self, objective: &dyn Objective, params: &[f64], seeds: &[u64]) -> Evaluation {
@@ -243,6 +268,25 @@ impl Evaluator for LocalEvaluator {
                     let p = &points[job.point * dim..(job.point + 1) * dim];
                     objective.rollout(p, job.seed)
                 })
+                .collect()
+        })
+    }
+
+    fn gradients(
+        &self,
+        objective: &dyn Differentiable,
+        params: &[f64],
+        seeds: &[u64],
+        gradients: &mut Vec<f64>,
+    ) -> Vec<Rollout> {
+        let dim = objective.dim();
+        gradients.clear();
+        gradients.resize(seeds.len() * dim, 0.0);
+        self.pool.install(|| {
+            gradients
+                .par_chunks_mut(dim)
+                .zip(seeds.par_iter())
+                .map(|(out, &seed)| objective.gradient(params, seed, out))
                 .collect()
         })
     }

@@ -11,7 +11,7 @@
 //!   evaluation seeds are guaranteed disjoint from search seeds.
 //! - [`Estimator`] implements the lecture's gradient estimators ([`Method`]): forward,
 //!   central and least-squares finite differences, action- and parameter-space likelihood
-//!   ratio, and Kohl & Stone's search.
+//!   ratio, Kohl & Stone's search, and the exact gradient of a [`Differentiable`] objective.
 //! - [`Search`] runs the loop from a [`SearchConfig`], with a serialisable [`SearchState`]
 //!   for checkpoints, and [`step::StepRule`]s: fixed, normalised, Adam; [`backtrack`]
 //!   scales the first step to the objective and undoes steps that make it worse, and a run
@@ -30,7 +30,8 @@
 //! - Supply a [`ParamSpace`] whose scales are the parameters' natural sizes: `eps`,
 //!   `sigma` (of `lr-parameter`) and step sizes are in those units.
 //! - For `lr-action`, implement [`ExploringObjective`] and return `Some(self)` from
-//!   [`Objective::as_exploring`].
+//!   [`Objective::as_exploring`]; for `analytic`, implement [`Differentiable`] and return
+//!   `Some(self)` from [`Objective::as_differentiable`].
 //!
 //! ```
 //! use kestrel_optim::prelude::*;
@@ -84,7 +85,7 @@ pub use error::OptimError;
 pub use estimators::{Estimate, Estimator, EstimatorSettings, Method};
 pub use evaluate::{Evaluation, Evaluator, ExploreJob, Job, LocalEvaluator, RolloutCounts};
 pub use objective::{
-    ExploredRollout, ExploringObjective, Metrics, Objective, Rollout, RolloutStatus,
+    Differentiable, ExploredRollout, ExploringObjective, Metrics, Objective, Rollout, RolloutStatus,
 };
 pub use search::{Control, Finish, IterationRecord, Search, SearchState};
 pub use seeding::{ScenarioPlan, ScenarioRng, SeedStreams, Seeding, is_held_out_seed};
@@ -94,9 +95,9 @@ pub use step::{AdamParams, AdamState, StepRule};
 /// The names a task or CLI needs: `use kestrel_optim::prelude::*;`.
 pub mod prelude {
     pub use crate::{
-        Control, Estimator, EstimatorSettings, Evaluator, ExploredRollout, ExploringObjective,
-        IterationRecord, LocalEvaluator, Method, Objective, OptimError, ParamSpace, Rollout,
-        RolloutStatus, ScenarioRng, Search, SearchConfig, SearchState, SeedStreams, Seeding,
-        StepRule,
+        Control, Differentiable, Estimator, EstimatorSettings, Evaluator, ExploredRollout,
+        ExploringObjective, IterationRecord, LocalEvaluator, Method, Objective, OptimError,
+        ParamSpace, Rollout, RolloutStatus, ScenarioRng, Search, SearchConfig, SearchState,
+        SeedStreams, Seeding, StepRule,
     };
 }

@@ -105,6 +105,13 @@ pub trait Objective: Sync {
     fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
         None
     }
+
+    /// This objective as a [`Differentiable`] one, if it is one: the `analytic` estimator
+    /// needs it, and discovers it at run time as `lr-action` does its exploring objective.
+    /// Implementors of [`Differentiable`] override this to return `Some(self)`.
+    fn as_differentiable(&self) -> Option<&dyn Differentiable> {
+        None
+    }
 }
 
 /// A reference to an objective is an objective (so `&dyn Objective` and borrowed tasks can be
@@ -121,6 +128,46 @@ impl<T: Objective + ?Sized> Objective for &T {
     fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
         (**self).as_exploring()
     }
+
+    fn as_differentiable(&self) -> Option<&dyn Differentiable> {
+        (**self).as_differentiable()
+    }
+}
+
+/// An objective whose return has an exact gradient with respect to the parameters for a
+/// fixed scenario: the lecture's "analytical, deterministic, known dynamics" row, for the
+/// `analytic` estimator and for users' own gradient-based optimisers.
+///
+/// `gradient` runs the same episode as [`Objective::rollout`] (same return, to rounding) and
+/// writes `d return / d params` into `out` (natural units, `dim()` entries). Where the
+/// return is not differentiable (a crash scored with a constant penalty), `out` is the
+/// derivative of the smooth part and the rollout's status says what happened.
+///
+/// ```
+/// use kestrel_optim::{Differentiable, Objective, Rollout};
+///
+/// struct Parabola;
+/// impl Objective for Parabola {
+///     fn dim(&self) -> usize { 1 }
+///     fn rollout(&self, p: &[f64], _seed: u64) -> Rollout {
+///         Rollout::completed(-(p[0] - 1.0).powi(2), 1)
+///     }
+///     fn as_differentiable(&self) -> Option<&dyn Differentiable> { Some(self) }
+/// }
+/// impl Differentiable for Parabola {
+///     fn gradient(&self, p: &[f64], seed: u64, out: &mut [f64]) -> Rollout {
+///         out[0] = -2.0 * (p[0] - 1.0);
+///         self.rollout(p, seed)
+///     }
+/// }
+/// let mut g = [0.0];
+/// Parabola.gradient(&[3.0], 0, &mut g);
+/// assert_eq!(g, [-4.0]);
+/// ```
+pub trait Differentiable: Objective {
+    /// One episode of `params` on `scenario_seed`: its rollout, and the return's gradient in
+    /// `out`.
+    fn gradient(&self, params: &[f64], scenario_seed: u64, out: &mut [f64]) -> Rollout;
 }
 
 /// An objective whose policy can explore with Gaussian noise on its actions, for the

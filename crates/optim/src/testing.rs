@@ -1,7 +1,7 @@
 //! Objectives with gradients known in closed form, for testing estimators and searches (the
 //! crate's own tests, doc examples, and a task author's sanity checks).
 
-use crate::{ExploredRollout, ExploringObjective, Objective, Rollout, ScenarioRng};
+use crate::{Differentiable, ExploredRollout, ExploringObjective, Objective, Rollout, ScenarioRng};
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A weighted quadratic whose optimum each scenario shifts at random, plus additive noise:
@@ -67,6 +67,22 @@ impl Objective for NoisyQuadratic {
 
     fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
         Some(self)
+    }
+
+    fn as_differentiable(&self) -> Option<&dyn Differentiable> {
+        Some(self)
+    }
+}
+
+/// Each scenario's gradient in closed form: `-2 w_j (theta_j - opt_j - noise d_j(s))`.
+impl Differentiable for NoisyQuadratic {
+    fn gradient(&self, params: &[f64], scenario_seed: u64, out: &mut [f64]) -> Rollout {
+        let mut rng = ScenarioRng::new(scenario_seed);
+        for (j, g) in out.iter_mut().enumerate() {
+            let d = rng.normal();
+            *g = -2.0 * self.weights[j] * (params[j] - self.optimum[j] - self.noise * d);
+        }
+        self.rollout(params, scenario_seed)
     }
 }
 
@@ -299,6 +315,20 @@ impl Objective for LinearQuadratic {
 
     fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
         Some(self)
+    }
+
+    fn as_differentiable(&self) -> Option<&dyn Differentiable> {
+        Some(self)
+    }
+}
+
+/// The episode in dual numbers: its exact pathwise gradient.
+impl Differentiable for LinearQuadratic {
+    fn gradient(&self, params: &[f64], scenario_seed: u64, out: &mut [f64]) -> Rollout {
+        let th = std::array::from_fn(|j| Dual::variable(params[j], j));
+        let r = Self::episode(th, scenario_seed, |_, _| 0.0);
+        out.copy_from_slice(&r.d);
+        Rollout::completed(r.v, HORIZON as u64)
     }
 }
 

@@ -5,6 +5,7 @@
 //! in natural parameter units. Point 0 of every batch is `theta` itself, scored on the
 //! iteration's scenarios for the search's history.
 
+mod analytic;
 mod finite_difference;
 mod kohl_stone;
 mod likelihood_ratio;
@@ -35,21 +36,25 @@ pub enum Method {
     LrParameter,
     /// Kohl & Stone's search (ICRA 2004): random `+eps / 0 / -eps` policies, group averages.
     KohlStone,
+    /// The exact gradient of each scenario's return (the lecture's "analytical" row), averaged
+    /// over the scenarios; needs a [`Differentiable`](crate::Differentiable) objective.
+    Analytic,
 }
 
 impl Method {
     /// All methods.
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
         Method::Forward,
         Method::Central,
         Method::Regression,
         Method::LrAction,
         Method::LrParameter,
         Method::KohlStone,
+        Method::Analytic,
     ];
 
     /// The config name (`forward`, `central`, `regression`, `lr-action`, `lr-parameter`,
-    /// `kohl-stone`).
+    /// `kohl-stone`, `analytic`).
     pub fn name(self) -> &'static str {
         match self {
             Method::Forward => "forward",
@@ -58,15 +63,16 @@ impl Method {
             Method::LrAction => "lr-action",
             Method::LrParameter => "lr-parameter",
             Method::KohlStone => "kohl-stone",
+            Method::Analytic => "analytic",
         }
     }
 
     /// The default perturbation count for `dim` parameters: regression `2 dim` points,
     /// kohl-stone 15 policies (the paper's t), lr-parameter `dim` antithetic pairs, lr-action
-    /// 4 explorations per scenario; unused by forward and central.
+    /// 4 explorations per scenario; unused by forward, central and analytic.
     pub fn default_perturbations(self, dim: usize) -> usize {
         match self {
-            Method::Forward | Method::Central => 0,
+            Method::Forward | Method::Central | Method::Analytic => 0,
             Method::Regression => 2 * dim.max(1),
             Method::LrAction => 4,
             Method::LrParameter => dim.max(1),
@@ -85,6 +91,7 @@ impl Method {
                 Method::LrAction => perturbations,
                 Method::LrParameter => 2 * perturbations,
                 Method::KohlStone => perturbations,
+                Method::Analytic => 1,
             }
     }
 }
@@ -231,6 +238,7 @@ pub struct Estimator {
     settings: EstimatorSettings,
     explored: Vec<ExploredRollout>,
     reward_to_go: Vec<Vec<f64>>,
+    gradients: Vec<f64>,
 }
 
 /// What every estimator is given for one estimate.
@@ -288,6 +296,7 @@ impl Estimator {
             settings,
             explored: Vec::new(),
             reward_to_go: Vec::new(),
+            gradients: Vec::new(),
         }
     }
 
@@ -336,6 +345,12 @@ impl Estimator {
             Method::Regression => finite_difference::regression(&ctx),
             Method::LrParameter => likelihood_ratio::parameter(&ctx),
             Method::KohlStone => kohl_stone::estimate(&ctx),
+            Method::Analytic => {
+                let differentiable = objective
+                    .as_differentiable()
+                    .ok_or(OptimError::NotDifferentiable)?;
+                analytic::estimate(&ctx, differentiable, &mut self.gradients)
+            }
             Method::LrAction => {
                 let exploring = objective.as_exploring().ok_or(OptimError::NotExploring)?;
                 likelihood_ratio::action(
