@@ -75,6 +75,8 @@ pub struct AirborneEpisode<S> {
     pub flown_steps: u32,
     /// It stopped where rapier's full pipeline (contacts) would take over.
     pub reached_ground: bool,
+    /// Sum over the flown steps of the squared position error at the step's end, m^2.
+    pub sum_squared_position_m2: f64,
     /// The state when it ended.
     pub last: AirborneState<S>,
 }
@@ -245,6 +247,7 @@ impl AirborneModel {
             status: FlightStatus::Flying,
             flown_steps: 0,
             reached_ground: false,
+            sum_squared_position_m2: 0.0,
             last: self.start(),
         };
         let mut observation = self.observe(&episode.last);
@@ -274,6 +277,8 @@ impl AirborneModel {
                 }
             }
             episode.flown_steps += 1;
+            let error = self.flight_state(&episode.last).position_error;
+            episode.sum_squared_position_m2 += error.norm_squared();
             episode.episode_return += self.reward(&episode.last);
             observation = self.observe(&episode.last);
         }

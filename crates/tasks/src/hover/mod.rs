@@ -5,6 +5,7 @@
 
 mod config;
 mod explore;
+mod gradient;
 mod objective;
 mod score;
 mod watch;

@@ -2,10 +2,10 @@
 //! helicopter.
 
 use kestrel_config::KeyError;
-use kestrel_optim::{ExploringObjective, Objective, Rollout, RolloutStatus};
+use kestrel_optim::{Differentiable, ExploringObjective, Objective, Rollout, RolloutStatus};
 use kestrel_policies::{HoverControllerConfig, HoverPolicy};
 use kestrel_sim::helicopter::{
-    FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig, HoverOutcome,
+    AirborneModel, FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig, HoverOutcome, Integrator,
 };
 use kestrel_sim::{EnvPool, Episode, Observer, run_episode};
 
@@ -25,6 +25,8 @@ pub struct HoverObjective {
     env: HoverEnvConfig,
     controller: HoverControllerConfig,
     pool: EnvPool<HoverEnv>,
+    /// The same flight over any scalar, for the exact gradient (see hover::gradient).
+    pub(crate) airborne: AirborneModel,
 }
 
 impl HoverObjective {
@@ -38,6 +40,7 @@ impl HoverObjective {
         // Building one environment checks everything HoverEnv::new checks (the ground
         // against the airframe's reach too); it becomes the pool's first.
         let first = HoverEnv::new(&body, env.clone())?;
+        let airborne = first.airborne_model();
         let pool = {
             let (body, env) = (body.clone(), env.clone());
             EnvPool::new(move || {
@@ -50,6 +53,7 @@ impl HoverObjective {
             env,
             controller,
             pool,
+            airborne,
         })
     }
 
@@ -131,6 +135,12 @@ impl Objective for HoverObjective {
 
     fn as_exploring(&self) -> Option<&dyn ExploringObjective> {
         Some(self) // lr-action: see hover::explore
+    }
+
+    fn as_differentiable(&self) -> Option<&dyn Differentiable> {
+        // analytic: see hover::gradient. It differentiates rapier's direct path, which the
+        // pipeline integrator does not fly to rounding.
+        (self.env.integrator == Integrator::Direct).then_some(self as &dyn Differentiable)
     }
 }
 
