@@ -60,6 +60,9 @@ struct Round {
     gait_cpu_nt: Option<f64>,
     /// Seconds of search to a 0.43 m/s gait, and the iteration that measured it.
     to_target: Option<(f64, u64)>,
+    /// One analytic hover gradient (12 dual lanes) in rollouts of the same scenario, both
+    /// on one thread: central differences cost 24.
+    analytic_cost: f64,
 }
 
 /// What every round measures on: the worlds, objectives and evaluators, built once.
@@ -148,6 +151,7 @@ impl Fixtures {
             &self.seeds[..],
         );
         (r.rollouts_1t, r.cpu_1t) = batch_rate(&self.one, hover);
+        r.analytic_cost = gradient_seconds(&self.one, &self.hover, &self.seeds) * r.rollouts_1t;
         (r.rollouts_nt, r.cpu_nt) = batch_rate(&self.all, hover);
         r.heli_pipeline = fly_episodes(&mut self.pipeline, PIPELINE_EPISODES)?;
         let (gait, params) = (&self.gait, &self.gait_params);
@@ -234,6 +238,16 @@ fn fly_episodes(env: &mut HoverEnv, episodes: u64) -> anyhow::Result<f64> {
         "the hovering helicopter left the direct path: the benchmark would mix the two"
     );
     Ok(steps as f64 / seconds)
+}
+
+/// Seconds per scenario of the weak baseline's analytic gradient on `evaluator`.
+fn gradient_seconds(evaluator: &dyn Evaluator, hover: &HoverObjective, seeds: &[u64]) -> f64 {
+    let mut gradients = Vec::new();
+    let start = Instant::now();
+    let rollouts = evaluator.gradients(hover, &WEAK_BASELINE, seeds, &mut gradients);
+    let seconds = start.elapsed().as_secs_f64();
+    std::hint::black_box((rollouts, gradients));
+    seconds / seeds.len() as f64
 }
 
 /// Rollouts per second of one batch `(objective, params, seeds)` on `evaluator`, and the

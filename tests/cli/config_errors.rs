@@ -359,3 +359,42 @@ fn eval_refuses_unusable_parameter_files() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn analytic_is_refused_where_the_return_has_no_exact_gradient() {
+    // The hover's gradient differentiates rapier's direct integration, not the pipeline's.
+    refused(
+        "analytic-pipeline",
+        HOVER,
+        &[
+            "--set",
+            "search.method=\"analytic\"",
+            "--set",
+            "env.integrator=\"pipeline\"",
+        ],
+        &[
+            "search.method",
+            "\"analytic\"",
+            "env.integrator = \"direct\"",
+        ],
+    );
+    // The gait's contacts switch on and off: its return is not differentiable in rapier.
+    let dir = scratch("analytic-gait");
+    let out = dir.join("run");
+    let o = kestrel(&[
+        "gait",
+        "--config",
+        "configs/gait.toml",
+        "--set",
+        "search.method=\"analytic\"",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{msg}");
+    for e in ["search.method", "\"analytic\"", "contacts"] {
+        assert!(msg.contains(e), "expected {e:?} in: {msg}");
+    }
+    assert!(!out.exists(), "bad input left a run directory");
+}

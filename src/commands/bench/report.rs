@@ -24,6 +24,7 @@ struct Series {
     gait_cpu_efficiency: Option<Vec<f64>>,
     /// Seconds to the target gait, in rounds that reached it.
     to_target: Vec<f64>,
+    analytic_cost: Vec<f64>,
     to_target_iterations: Vec<Option<u64>>,
 }
 
@@ -44,6 +45,7 @@ impl Series {
         };
         Self {
             heli: pick(|r| r.heli_direct),
+            analytic_cost: pick(|r| r.analytic_cost),
             heli_pipe: pick(|r| r.heli_pipeline),
             r1: pick(|r| r.rollouts_1t),
             rn: pick(|r| r.rollouts_nt),
@@ -72,6 +74,7 @@ impl Series {
             "heli_pipeline_steps_per_s": median(&self.heli_pipe),
             "hover_rollouts_per_s_1t": median(&self.r1),
             "hover_rollouts_per_s_nt": median(&self.rn),
+            "hover_analytic_gradient_cost": median(&self.analytic_cost),
             "parallel_efficiency": median(&self.efficiency),
             "quad_steps_per_s": median(&self.quad_trot),
             "quad_standing_steps_per_s": median(&self.quad_stand),
@@ -93,6 +96,7 @@ impl Series {
             "heli_pipeline_steps_per_s": self.heli_pipe,
             "hover_rollouts_per_s_1t": self.r1,
             "hover_rollouts_per_s_nt": self.rn,
+            "hover_analytic_gradient_cost": self.analytic_cost,
             "parallel_efficiency": self.efficiency,
             "quad_steps_per_s": self.quad_trot,
             "quad_standing_steps_per_s": self.quad_stand,
@@ -230,6 +234,10 @@ pub(super) fn print_table(out: &Value, threads: usize) {
             "  hover rollouts, 1 thread   {:>12.1} /s        ({} steps each)",
             f("hover_rollouts_per_s_1t"),
             s["episode_steps"]
+        ),
+        format!(
+            "  hover analytic gradient    {:>12.2} rollouts (12 dual lanes; central differences: 24)",
+            f("hover_analytic_gradient_cost")
         ),
         format!(
             "  hover rollouts, {threads} threads  {:>12.1} /s        (parallel efficiency {:.3})",

@@ -142,6 +142,7 @@ fn colour(method: Method) -> plotters::style::RGBColor {
         Method::LrAction => RGBColor(148, 103, 189),
         Method::LrParameter => RGBColor(255, 127, 14),
         Method::KohlStone => RGBColor(127, 127, 127),
+        Method::Analytic => RGBColor(23, 190, 207),
     }
 }
 

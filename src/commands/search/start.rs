@@ -117,10 +117,12 @@ fn fingerprint_inputs<C: ConfigFile>(
     Ok(inputs)
 }
 
-/// `lr-action` needs an objective that explores with a Gaussian policy.
+/// `lr-action` needs an objective that explores with a Gaussian policy, `analytic` one with
+/// an exact gradient.
 fn check_method<T: Task>(task: &T, source: &ConfigSource) -> Result<(), InputError> {
+    let method = task.search_config().method;
     let exploring = task.objective().as_exploring().is_some();
-    if task.search_config().method == Method::LrAction && !exploring {
+    if method == Method::LrAction && !exploring {
         return Err(source
             .error(
                 "search.method",
@@ -133,7 +135,35 @@ fn check_method<T: Task>(task: &T, source: &ConfigSource) -> Result<(), InputErr
             )
             .into());
     }
+    let differentiable = task.objective().as_differentiable().is_some();
+    if method == Method::Analytic && !differentiable {
+        return Err(source
+            .error(
+                "search.method",
+                format!(
+                    "is \"analytic\", which needs the return's exact gradient; {} has none: \
+                     {}; choose forward, central, regression, lr-parameter or kohl-stone",
+                    T::NAME,
+                    not_differentiable_because(T::NAME)
+                ),
+            )
+            .into());
+    }
     Ok(())
+}
+
+/// Why a task's return has no exact gradient.
+fn not_differentiable_because(task: &str) -> &'static str {
+    match task {
+        "gait" => {
+            "its feet's contacts with the ground make the return non-differentiable in rapier \
+             (the contact forces switch on and off)"
+        }
+        _ => {
+            "the analytic gradient differentiates rapier's direct integration of the airborne \
+             body, so it needs env.integrator = \"direct\""
+        }
+    }
 }
 
 /// An unfinished run from its checkpoint (`--resume DIR`).
