@@ -11,13 +11,14 @@ use kestrel::optim::prelude::*;
 use kestrel::tasks::{HoverConfig, HoverTask, Task};
 use kestrel_policies::WEAK_BASELINE;
 
-const METHODS: [&str; 6] = [
+const METHODS: [&str; 7] = [
     "forward",
     "central",
     "regression",
     "lr-action",
     "lr-parameter",
     "kohl-stone",
+    "analytic",
 ];
 
 fn root() -> &'static Path {
