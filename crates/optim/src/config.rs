@@ -109,12 +109,8 @@ impl Default for SearchConfig {
 /// More halvings than this shrink a step below any useful length (2^-30 of it).
 const MAX_BACKTRACKS: u32 = 30;
 
-fn positive(key: &str, v: f64) -> Result<(), KeyError> {
-    check::positive(&format!("search.{key}"), v)
-}
-
 fn unit_interval(key: &str, v: f64) -> Result<(), KeyError> {
-    check::require((0.0..1.0).contains(&v), &format!("search.{key}"), || {
+    check::require((0.0..1.0).contains(&v), key, || {
         format!("must be in [0, 1) (got {v})")
     })
 }
@@ -191,32 +187,33 @@ impl SearchConfig {
         }
     }
 
-    /// Check every value that does not depend on the task; the error names the key
-    /// (`search.eps must be > 0 (got 0)`).
+    /// Check every value that does not depend on the task; the error names the key relative
+    /// to the section (`eps must be > 0 (got 0)`), which the caller that knows the section's
+    /// place prefixes (`within("search")`).
     pub fn validate(&self) -> Result<(), KeyError> {
-        if self.episodes == 0 {
-            return Err(KeyError::new("search.episodes", "must be at least 1"));
+        if self.iterations == 0 {
+            return Err(KeyError::new("iterations", "must be at least 1 (got 0)"));
         }
-        positive("eps", self.eps)?;
-        positive("sigma", self.sigma)?;
-        positive("step_size", self.step_size())?;
-        positive("adam_epsilon", self.adam_epsilon)?;
+        if self.episodes == 0 {
+            return Err(KeyError::new("episodes", "must be at least 1"));
+        }
+        check::positive("eps", self.eps)?;
+        check::positive("sigma", self.sigma)?;
+        check::positive("step_size", self.step_size())?;
+        check::positive("adam_epsilon", self.adam_epsilon)?;
         unit_interval("adam_beta1", self.adam_beta1)?;
         unit_interval("adam_beta2", self.adam_beta2)?;
         if let Some(p) = self.perturbations {
             if p == 0 {
-                return Err(KeyError::new("search.perturbations", "must be at least 1"));
+                return Err(KeyError::new("perturbations", "must be at least 1"));
             }
         }
         if self.selection_episodes == Some(0) {
-            return Err(KeyError::new(
-                "search.selection_episodes",
-                "must be at least 1",
-            ));
+            return Err(KeyError::new("selection_episodes", "must be at least 1"));
         }
         if self.backtracks > MAX_BACKTRACKS {
             return Err(KeyError::new(
-                "search.backtracks",
+                "backtracks",
                 format!(
                     "must be at most {MAX_BACKTRACKS} (got {}): each halves the step",
                     self.backtracks
@@ -224,20 +221,18 @@ impl SearchConfig {
             ));
         }
         if let Some(gain) = self.first_step_gain {
-            positive("first_step_gain", gain)?;
+            check::positive("first_step_gain", gain)?;
         }
         let fraction = self.final_step_fraction;
         check::require(
             fraction > 0.0 && fraction <= 1.0,
-            "search.final_step_fraction",
+            "final_step_fraction",
             || format!("must be in (0, 1] (got {fraction})"),
         )?;
         let start = self.step_decay_start;
-        check::require(
-            (0.0..1.0).contains(&start),
-            "search.step_decay_start",
-            || format!("must be in [0, 1) (got {start})"),
-        )?;
+        check::require((0.0..1.0).contains(&start), "step_decay_start", || {
+            format!("must be in [0, 1) (got {start})")
+        })?;
         Ok(())
     }
 
@@ -246,5 +241,30 @@ impl SearchConfig {
     pub fn validate_for(&self, dim: usize) -> Result<(), KeyError> {
         self.validate()?;
         self.estimator_settings(dim).validate(dim)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{OptimError, ParamSpace, Search};
+
+    /// A library user's `iterations = 0` is refused by the search itself, at the key the
+    /// config file has it, not only by the CLI.
+    #[test]
+    fn zero_iterations_are_refused_at_search_iterations() {
+        let config: SearchConfig = toml::from_str("iterations = 0").unwrap();
+        assert_eq!(config.validate().unwrap_err().key, "iterations");
+        let err = Search::new(config, ParamSpace::unit(2), vec![0.0; 2]).unwrap_err();
+        let OptimError::Invalid(e) = err else {
+            panic!("not a key error: {err}");
+        };
+        assert_eq!(e.key, "search.iterations");
+        assert_eq!(e.expected, "must be at least 1 (got 0)");
+        let one = SearchConfig {
+            iterations: 1,
+            ..SearchConfig::default()
+        };
+        assert!(Search::new(one, ParamSpace::unit(2), vec![0.0; 2]).is_ok());
     }
 }

@@ -154,7 +154,16 @@ impl Search {
         state: SearchState,
     ) -> Result<Self, OptimError> {
         let dim = space.dim();
-        config.validate_for(dim)?;
+        if dim == 0 {
+            return Err(OptimError::invalid(
+                "objective",
+                "must have at least one parameter",
+            ));
+        }
+        // A search is configured by its `[search]` section: its keys are named there.
+        config
+            .validate_for(dim)
+            .map_err(|e| OptimError::from(e.within("search")))?;
         space.check("initial parameters", &state.theta)?;
         if let Some(best) = &state.best {
             space.check("best parameters", &best.theta)?;

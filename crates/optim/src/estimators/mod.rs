@@ -151,7 +151,7 @@ impl EstimatorSettings {
             ));
         }
         if self.episodes == 0 {
-            return Err(KeyError::new("search.episodes", "must be at least 1"));
+            return Err(KeyError::new("episodes", "must be at least 1"));
         }
         let uses_eps = matches!(
             self.method,
@@ -159,32 +159,32 @@ impl EstimatorSettings {
         );
         if uses_eps && !(self.eps.is_finite() && self.eps > 0.0) {
             return Err(KeyError::new(
-                "search.eps",
+                "eps",
                 format!("must be > 0 (got {})", self.eps),
             ));
         }
         let uses_sigma = matches!(self.method, Method::LrAction | Method::LrParameter);
         if uses_sigma && !(self.sigma.is_finite() && self.sigma > 0.0) {
             return Err(KeyError::new(
-                "search.sigma",
+                "sigma",
                 format!("must be > 0 (got {})", self.sigma),
             ));
         }
         let p = self.perturbations;
         match self.method {
             Method::Regression if p < dim => Err(KeyError::new(
-                "search.perturbations",
+                "perturbations",
                 format!("must be at least the parameter count {dim} for regression (got {p})"),
             )),
             Method::LrAction if p < 2 => Err(KeyError::new(
-                "search.perturbations",
+                "perturbations",
                 format!(
                     "must be at least 2 for lr-action (explorations per scenario, for the \
                      leave-one-out baseline; got {p})"
                 ),
             )),
             Method::LrParameter | Method::KohlStone if p < 1 => Err(KeyError::new(
-                "search.perturbations",
+                "perturbations",
                 format!("must be at least 1 for {} (got {p})", self.method),
             )),
             _ => Ok(()),

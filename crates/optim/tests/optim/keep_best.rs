@@ -299,10 +299,10 @@ fn the_new_keys_parse_and_bad_values_name_their_key() {
     assert_eq!(defaults.selection_episodes(), defaults.episodes);
     assert_eq!((defaults.backtracks, defaults.first_step_gain), (0, None));
     for (bad, key) in [
-        ("selection_episodes = 0", "search.selection_episodes"),
-        ("backtracks = 31", "search.backtracks"),
-        ("first_step_gain = 0.0", "search.first_step_gain"),
-        ("first_step_gain = -1.0", "search.first_step_gain"),
+        ("selection_episodes = 0", "selection_episodes"),
+        ("backtracks = 31", "backtracks"),
+        ("first_step_gain = 0.0", "first_step_gain"),
+        ("first_step_gain = -1.0", "first_step_gain"),
     ] {
         let c: SearchConfig = toml::from_str(bad).unwrap();
         let e = c.validate().unwrap_err();

@@ -413,7 +413,7 @@ fn config_keys_defaults_and_errors() {
     };
     assert_eq!(
         zero_eps.validate().unwrap_err().to_string(),
-        "key `search.eps` must be > 0 (got 0)"
+        "key `eps` must be > 0 (got 0)"
     );
     for fraction in [0.0, 1.5, f64::NAN] {
         let growing = SearchConfig {
@@ -425,7 +425,7 @@ fn config_keys_defaults_and_errors() {
                 .validate()
                 .unwrap_err()
                 .to_string()
-                .starts_with("key `search.final_step_fraction` must be in (0, 1]"),
+                .starts_with("key `final_step_fraction` must be in (0, 1]"),
             "{fraction}"
         );
     }
@@ -436,7 +436,7 @@ fn config_keys_defaults_and_errors() {
         };
         assert_eq!(
             late.validate().unwrap_err().to_string(),
-            format!("key `search.step_decay_start` must be in [0, 1) (got {start})")
+            format!("key `step_decay_start` must be in [0, 1) (got {start})")
         );
     }
     let few = SearchConfig {
@@ -459,7 +459,7 @@ fn config_keys_defaults_and_errors() {
         beta.validate()
             .unwrap_err()
             .to_string()
-            .starts_with("key `search.adam_beta2`")
+            .starts_with("key `adam_beta2`")
     );
     let outside = Search::new(
         SearchConfig::default(),

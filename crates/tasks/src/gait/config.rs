@@ -238,7 +238,9 @@ impl ConfigFile for GaitConfig {
         self.objective
             .validate()
             .map_err(|e| e.within("objective"))?;
-        self.search.validate_for(GAIT_PARAM_NAMES.len())?;
+        self.search
+            .validate_for(GAIT_PARAM_NAMES.len())
+            .map_err(|e| e.within("search"))?;
         kestrel_config::check::at_least("eval.episodes", self.eval.episodes as u64, 1)
     }
 

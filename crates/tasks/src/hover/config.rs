@@ -90,7 +90,9 @@ impl ConfigFile for HoverConfig {
 
     fn validate(&self) -> Result<(), KeyError> {
         self.validate_task()?;
-        self.search.validate_for(self.policy.class.dim())?;
+        self.search
+            .validate_for(self.policy.class.dim())
+            .map_err(|e| e.within("search"))?;
         self.eval.validate().map_err(|e| e.within("eval"))
     }
 
