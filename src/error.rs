@@ -5,50 +5,7 @@ use std::path::PathBuf;
 
 /// Bad input: a config, parameter file or URDF that cannot be used. The message names the
 /// file, the key or element, and what was expected. Exit code 2.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct InputError {
-    message: String,
-}
-
-impl InputError {
-    /// An input error whose whole message is `message`.
-    pub fn new(message: impl Into<String>) -> Self {
-        Self {
-            message: message.into(),
-        }
-    }
-
-    /// The message.
-    pub fn message(&self) -> &str {
-        &self.message
-    }
-}
-
-impl fmt::Display for InputError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl std::error::Error for InputError {}
-
-impl From<kestrel_config::KeyError> for InputError {
-    fn from(e: kestrel_config::KeyError) -> Self {
-        Self::new(e.to_string())
-    }
-}
-
-impl From<kestrel_config::ConfigError> for InputError {
-    fn from(e: kestrel_config::ConfigError) -> Self {
-        Self::new(e.to_string())
-    }
-}
-
-impl From<kestrel_tasks::TaskError> for InputError {
-    fn from(e: kestrel_tasks::TaskError) -> Self {
-        Self::new(e.to_string())
-    }
-}
+pub use kestrel_run::InputError;
 
 /// A termination signal the run stopped for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,14 +1,15 @@
 //! Graceful stopping on SIGINT and SIGTERM, and on SIGUSR1 and SIGUSR2: the signals
 //! `mpirun` forwards to its ranks without killing them.
 //!
-//! The first signal only raises a flag: the search finishes the iteration in flight, writes
-//! its checkpoint and returns [`Interrupted`](crate::error::Interrupted). A second signal
+//! The first signal only raises the run's stop token: the run finishes the iteration in
+//! flight and writes its checkpoint, and the command ends with
+//! [`Interrupted`](crate::error::Interrupted). A second signal
 //! ends the process at once with the same exit code: the checkpoint of the last completed
 //! iteration is already on disk, so only the iteration in flight is lost.
 //!
 //! The handlers stay installed for the rest of the process: signal-hook cannot restore the
 //! default action, and removing them would leave the signals ignored. Each run watches
-//! afresh: a process that runs several searches (the Python package's `search()`) starts
+//! afresh: a process that runs several searches (the CLI driver's own tests) starts
 //! each one unsignalled.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -63,6 +64,12 @@ impl Interrupt {
         // (Workers of an MPI job ignore SIGUSR1 and SIGUSR2: see `ignore_forwarded`.)
         *installed = Some(watcher.clone());
         Ok(watcher)
+    }
+
+    /// The run's stop token, raised by the first signal (after [`requested`](Self::requested)
+    /// has it).
+    pub fn token(&self) -> kestrel_run::StopToken {
+        kestrel_run::StopToken::from_flag(Arc::clone(&self.armed))
     }
 
     /// The signal received so far, if any (the last one when several arrived).

@@ -42,33 +42,23 @@ impl Progress {
     /// One iteration finished, `elapsed` seconds into this session.
     pub fn update(&mut self, record: &IterationRecord, elapsed: f64) {
         self.best = self.best.max(record.objective);
-        let failed = record.terminated + record.diverged;
-        let failed = if failed > 0 {
-            format!("  failed {failed}")
-        } else {
-            String::new()
-        };
-        let done = record.iteration + 1;
-        let this_session = (done - self.first).max(1) as f64;
-        let rate = record.rollouts as f64 / record.seconds.max(1e-9);
         if let Some(bar) = &self.bar {
-            bar.set_position(done);
+            let failed = record.terminated + record.diverged;
+            let failed = if failed > 0 {
+                format!("  failed {failed}")
+            } else {
+                String::new()
+            };
+            let rate = record.rollouts as f64 / record.seconds.max(1e-9);
+            bar.set_position(record.iteration + 1);
             bar.set_message(format!(
                 "objective {:.4} (best {:.4})  rollouts {} ({rate:.0}/s){failed}",
                 record.objective, self.best, record.rollouts
             ));
         } else if !self.quiet {
-            let left = elapsed / this_session * (self.total - done) as f64;
-            eprintln!(
-                "iteration {done:>4}/{}  objective {:>12.4}  best {:>12.4}  |grad| {:>9.3e}  \
-                 rollouts {:>7} ({rate:.0}/s)  {:>6.1} s  ~{left:.0} s left{failed}",
-                self.total,
-                record.objective,
-                self.best,
-                record.gradient_norm,
-                record.rollouts,
-                record.seconds
-            );
+            let line =
+                kestrel_run::progress_line(record, self.best, self.total, self.first, elapsed);
+            eprintln!("{line}");
         }
     }
 

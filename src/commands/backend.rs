@@ -60,10 +60,4 @@ impl Evaluators for LocalEvaluators {
     }
 }
 
-/// What a command's batches run on, for its banner: `2 threads`, `3 ranks x 2 threads`.
-pub fn workers(evaluator: &dyn kestrel_optim::Evaluator) -> String {
-    match evaluator.ranks() {
-        1 => format!("{} threads", evaluator.threads()),
-        ranks => format!("{ranks} ranks x {} threads", evaluator.threads()),
-    }
-}
+pub use kestrel_run::workers;

@@ -14,11 +14,7 @@ pub mod search;
 
 use std::sync::Arc;
 
-use kestrel_config::{ConfigFile, ConfigSource};
-use kestrel_tasks::{Task, TaskError};
-
 use crate::cli::Command;
-use crate::error::InputError;
 use backend::Backend;
 
 /// Runs `command` where `backend` says: this process, or its part of an MPI job.
@@ -59,37 +55,4 @@ pub fn thread_pool(threads: Option<u16>) -> anyhow::Result<Arc<rayon::ThreadPool
     Ok(Arc::new(pool))
 }
 
-/// Checks that every file `config` names exists; the error points at the key naming it.
-pub fn check_input_files<C: ConfigFile>(
-    config: &C,
-    source: &ConfigSource,
-) -> Result<(), InputError> {
-    for (key, file) in config.input_files() {
-        if !file.is_file() {
-            return Err(source
-                .error(
-                    &key,
-                    format!(
-                        "names {}, which is not a file (a relative path in a config file is \
-                         relative to that file; given with --set, to the current directory)",
-                        file.display()
-                    ),
-                )
-                .into());
-        }
-    }
-    Ok(())
-}
-
-/// The task for `config`, its config errors located in the config's `source`.
-pub fn build_task<T: Task>(config: T::Config, source: &ConfigSource) -> Result<T, InputError> {
-    T::new(config).map_err(|e| task_error(e, source))
-}
-
-/// A task's refusal as the user sees it: a config error located in `source`.
-pub fn task_error(e: TaskError, source: &ConfigSource) -> InputError {
-    match e {
-        TaskError::Config(e) => source.locate(e).into(),
-        other => InputError::new(other.to_string()),
-    }
-}
+pub use kestrel_run::{build_task, check_input_files, task_error};

@@ -13,7 +13,6 @@ mod policies;
 mod pools;
 mod remote;
 mod search;
-mod signals;
 mod tasks;
 mod wire;
 

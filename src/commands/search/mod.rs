@@ -1,29 +1,25 @@
-//! The search command every task shares (`kestrel hover`, `kestrel gait`): start or resume
-//! a run, search with a checkpoint after every iteration, stop cleanly on a signal, and write
-//! the run directory.
+//! The search command every task shares (`kestrel hover`, `kestrel gait`): a kestrel-run
+//! run with the terminal's face on it.
 //!
 //! A task plugs in through [`CliTask`]: a [`Task`] and the plot of its watched episode.
-//! Everything about run directories, checkpoints, resuming, signals and failed rollouts
-//! lives here, once, in three jobs: [`start`] (a new or resumed run), [`recorder`] (what
-//! each iteration leaves on disk), [`finish`] (the held-out evaluation and the results).
+//! What a run is (its directory, checkpoints, resuming, stopping) is kestrel-run's; the CLI
+//! adds the arguments, the signal handlers that raise the run's stop token, the progress
+//! bar and the plots ([`face`]).
 
-mod finish;
-mod recorder;
-mod start;
+mod face;
 
 use std::time::Instant;
 
-use kestrel_optim::{Control, Evaluator, Finish, IterationRecord, LocalEvaluator, SearchState};
+use kestrel_optim::{Evaluator, LocalEvaluator};
+use kestrel_run::{InputError, Outcome, RunError, RunSpec};
 use kestrel_tasks::Task;
 
 use crate::cli::SearchArgs;
-use crate::commands::backend::workers;
 use crate::commands::thread_pool;
-use crate::error::{InputError, Interrupted, Signal};
+use crate::error::{Interrupted, Signal};
 use crate::interrupt::Interrupt;
 use crate::plots::PlotError;
-use crate::progress::Progress;
-use start::Prepared;
+use face::Face;
 
 /// What the command line adds to a task: the plot of its watched episode.
 pub trait CliTask: Task {
@@ -34,10 +30,8 @@ pub trait CliTask: Task {
     fn plot(watched: &Self::Watched) -> Result<String, PlotError>;
 }
 
-/// Makes the evaluator a run's batches go through, once the run's task is built (from
-/// `--config` or from the checkpoint). A distributed evaluator (MPI ranks, Ray actors)
-/// builds the same task in its other processes from `task.config()`, and addresses the
-/// objectives by their place in `task.objectives()`.
+/// Makes the evaluator a run's batches go through, once the run's task is built (see
+/// [`kestrel_run::EvaluatorFactory`]).
 pub type EvaluatorFactory<'a, T> = dyn Fn(&T) -> anyhow::Result<Box<dyn Evaluator>> + 'a;
 
 /// Runs `kestrel <task>` for task `T` on the local rayon pool (`--threads`).
@@ -55,117 +49,84 @@ pub fn run_with<T: CliTask>(
     evaluator_for: &EvaluatorFactory<'_, T>,
 ) -> anyhow::Result<()> {
     if args.print_config {
-        return start::print_config::<T>(args);
+        return print_config::<T>(args);
     }
-    let started = Instant::now();
     // Install first: from here on a signal stops the run cleanly instead of killing it.
     let interrupt = Interrupt::install().map_err(|e| {
         anyhow::anyhow!("cannot install the SIGINT/SIGTERM/SIGUSR1/SIGUSR2 handlers: {e}")
     })?;
-    let mut run = match &args.resume {
-        Some(dir) => start::resume::<T>(dir, args)?,
-        None => start::start::<T>(args)?,
-    };
-    let evaluator = evaluator_for(&run.task)?;
-    let evaluator = evaluator.as_ref();
-    if !args.quiet {
-        eprintln!("{}", run.banner(T::NAME, &workers(evaluator)));
-    }
-    let seconds_before = run.recorder.checkpoint().seconds();
-    let finish = search(&mut run, evaluator, &interrupt, args.quiet)?;
-    let total = run.task.search_config().iterations;
-    let interrupted = |iterations_done| {
-        interrupt.requested().map(|signal| Interrupted {
-            signal,
-            dir: run.dir.clone(),
-            resume_command: format!("kestrel {} --resume {}", T::NAME, run.dir.display()),
+    let spec = spec(args, T::NAME)?;
+    let factory = |task: &T| evaluator_for(task).map_err(run_error);
+    let mut face = Face::<T>::new(args.quiet, Instant::now());
+    let outcome = interrupt.while_watching(args.quiet, signal_note, || {
+        kestrel_run::run::<T>(&spec, &factory, &mut face, &interrupt.token())
+    });
+    match outcome.map_err(from_run_error)? {
+        Outcome::Completed { .. } => Ok(()),
+        Outcome::Stopped {
+            dir,
             iterations_done,
-            iterations: total,
-        })
-    };
-    if let (Finish::Stopped, Some(stop)) = (finish, interrupted(run.search.state().iteration)) {
-        // Rewritten synced: the checkpoint a user resumes from must survive a power loss too.
-        run.recorder.write_synced()?;
-        return Err(stop.into());
+            iterations,
+        } => {
+            let signal = interrupt.requested().unwrap_or(Signal::Interrupt);
+            Err(Interrupted {
+                signal,
+                resume_command: format!("kestrel {} --resume {}", T::NAME, dir.display()),
+                dir,
+                iterations_done,
+                iterations,
+            }
+            .into())
+        }
     }
-    let results = finish::evaluate(&run, evaluator)?;
-    // A signal during the evaluation: stop before writing results (a resume redoes it).
-    if let Some(stop) = interrupted(total) {
-        return Err(stop.into());
-    }
-    let wall_seconds = seconds_before + started.elapsed().as_secs_f64();
-    finish::write(&run, evaluator, &results, wall_seconds)?;
-    if !args.quiet {
-        finish::report(&run, &results, started.elapsed().as_secs_f64());
-    }
+}
+
+/// The run `args` ask for.
+fn spec(args: &SearchArgs, task: &str) -> Result<RunSpec, InputError> {
+    Ok(match &args.resume {
+        Some(dir) => RunSpec::Resume {
+            dir: dir.clone(),
+            config: args.config.clone(),
+            overrides: args.overrides.clone(),
+        },
+        None => RunSpec::New {
+            config: args.config.clone().ok_or_else(|| {
+                InputError::new(format!(
+                    "kestrel {task} needs --config FILE (or --resume DIR)"
+                ))
+            })?,
+            overrides: args.overrides.clone(),
+            out: args.out.clone(),
+            force: args.force,
+        },
+    })
+}
+
+/// `--print-config`: the fully resolved config, and nothing run.
+fn print_config<T: Task>(args: &SearchArgs) -> anyhow::Result<()> {
+    let path = args
+        .config
+        .as_deref()
+        .ok_or_else(|| InputError::new("--print-config needs --config FILE"))?;
+    let (config, _) = kestrel_config::file::load::<T::Config>(path, &args.overrides)?;
+    print!("{}", toml::to_string(&config)?);
     Ok(())
 }
 
-/// The search itself: iterations until done, a failure, or a signal.
-fn search<T: CliTask>(
-    run: &mut Prepared<T>,
-    evaluator: &dyn Evaluator,
-    interrupt: &Interrupt,
-    quiet: bool,
-) -> anyhow::Result<Finish> {
-    let Prepared {
-        task,
-        dir,
-        search,
-        recorder,
-        ..
-    } = run;
-    let total = task.search_config().iterations;
-    let mut progress = Progress::new(total, search.state().iteration, quiet);
-    let session = Instant::now();
-    let mut failure: Option<anyhow::Error> = None;
-    let mut on_iteration = |record: &IterationRecord, state: &SearchState| {
-        let outcome = non_finite(task.param_names(), record, state, dir)
-            .map_or_else(|| recorder.record(record, state), Err);
-        if let Err(e) = outcome {
-            failure = Some(e);
-            return Control::Stop;
-        }
-        progress.update(record, session.elapsed().as_secs_f64());
-        if interrupt.requested().is_some() {
-            Control::Stop
-        } else {
-            Control::Continue
-        }
-    };
-    let finish = interrupt.while_watching(quiet, signal_note, || {
-        if interrupt.requested().is_some() {
-            Ok(Finish::Stopped)
-        } else {
-            search.run(evaluator, task.objective(), &mut on_iteration)
-        }
-    })?;
-    progress.finish();
-    match failure {
-        Some(e) => Err(e),
-        None => Ok(finish),
+/// An evaluator the CLI could not make, as the run reports it: bad input stays bad input.
+fn run_error(e: anyhow::Error) -> RunError {
+    match e.downcast::<InputError>() {
+        Ok(input) => RunError::Input(input),
+        Err(e) => RunError::failed(format!("{e:#}")),
     }
 }
 
-/// A non-finite parameter would poison every later iteration and params.toml: the search
-/// stops before it reaches the checkpoint, which keeps the last finite state.
-fn non_finite(
-    names: &[&str],
-    record: &IterationRecord,
-    state: &SearchState,
-    dir: &std::path::Path,
-) -> Option<anyhow::Error> {
-    let j = state.theta.iter().position(|v| !v.is_finite())?;
-    Some(anyhow::anyhow!(
-        "iteration {} of the search produced a non-finite parameter (`{}` = {}): the step is \
-         too large for this task (see search.step_rule and search.step_size). {} keeps the \
-         checkpoint of the {} iterations before; params.toml and summary.json are not written",
-        record.iteration + 1,
-        names.get(j).copied().unwrap_or("?"),
-        state.theta[j],
-        dir.display(),
-        record.iteration
-    ))
+/// A run's error as the CLI's: input errors keep exit code 2.
+fn from_run_error(e: RunError) -> anyhow::Error {
+    match e {
+        RunError::Input(input) => input.into(),
+        other => anyhow::anyhow!(other),
+    }
 }
 
 fn signal_note(signal: Signal) -> String {
@@ -174,19 +135,6 @@ fn signal_note(signal: Signal) -> String {
          Ctrl-C again to stop at once, losing that iteration)",
         signal.name()
     )
-}
-
-/// The search's own checks on a config, located like the config's own.
-fn check_iterations(
-    iterations: u64,
-    source: &kestrel_config::ConfigSource,
-) -> Result<(), InputError> {
-    if iterations == 0 {
-        return Err(source
-            .error("search.iterations", "must be at least 1 (got 0)")
-            .into());
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -214,7 +162,7 @@ mod tests {
             self.task
         }
         fn validate(&self) -> Result<(), KeyError> {
-            self.search.validate_for(2)
+            self.search.validate_for(2).map_err(|e| e.within("search"))
         }
     }
 
@@ -361,9 +309,8 @@ mod tests {
 
     #[test]
     fn a_task_of_its_own_runs_and_counts_diverged_rollouts() {
-        let dir = std::env::temp_dir().join(format!("kestrel-toy-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let config = dir.join("toy.toml");
         // Central differences at x = 2.99 with eps 0.05 put one point beyond 3.
         std::fs::write(
@@ -406,6 +353,5 @@ mod tests {
         };
         let err = run::<Toy>(&resume).unwrap_err();
         assert!(err.downcast_ref::<InputError>().is_some(), "{err}");
-        std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -44,8 +44,9 @@ def search(
 
     Raises:
         ValueError: bad input (config key, value, URDF, run directory), with kestrel's message.
-        KeyboardInterrupt: Ctrl-C or SIGTERM stopped the run after saving its checkpoint;
-            ``search(None, resume=out)`` continues it.
+        KeyboardInterrupt: Ctrl-C (or any signal whose Python handler raises) stopped the
+            run after its iteration in flight and checkpoint; ``search(None, resume=out)``
+            continues it.
     """
     scratch = None
     if out is None and resume is None:

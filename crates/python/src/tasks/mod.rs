@@ -38,7 +38,7 @@ impl<T: Task> Built<T> {
         }
         let (config, source) = load::<T::Config>(path, overrides).map_err(value_error)?;
         let config_toml = toml::to_string(&config).map_err(value_error)?;
-        let task = kestrel::commands::build_task::<T>(config, &source).map_err(value_error)?;
+        let task = kestrel_run::build_task::<T>(config, &source).map_err(value_error)?;
         Ok(Self { task, config_toml })
     }
 

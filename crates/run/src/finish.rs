@@ -1,16 +1,16 @@
 //! The end of a run: the held-out evaluation, the watched episode, and the files that make
 //! the run directory complete (summary.json last).
 
-use kestrel_optim::{Basis, Chosen, Evaluator, RolloutCounts};
-use kestrel_tasks::{Evaluation, NamedParams, Task, Watched};
+use kestrel_optim::{Basis, Chosen, Evaluator};
+use kestrel_tasks::{NamedParams, Task, Watched};
 use serde::Serialize;
 
-use super::CliTask;
-use super::start::Prepared;
-use crate::run_dir;
+use crate::observer::{Finished, Observer, failed};
+use crate::start::Prepared;
+use crate::{RunError, cannot_write, dir};
 
 /// What the evaluation after the search found.
-pub(super) struct Results<T: Task> {
+pub(crate) struct Results<T: Task> {
     /// The iterate the run ends with (`search.keep`): what params.toml holds.
     chosen: Chosen,
     evaluation: T::Evaluation,
@@ -25,10 +25,11 @@ pub(super) struct Results<T: Task> {
 /// Chooses the iterate the run ends with (the best evaluated, or the last), scores it and
 /// the initial parameters on the same held-out scenarios, and records its first held-out
 /// episode.
-pub(super) fn evaluate<T: CliTask>(
+pub(crate) fn evaluate<T: Task>(
     run: &Prepared<T>,
     evaluator: &dyn Evaluator,
-) -> anyhow::Result<Results<T>> {
+    observer: &mut dyn Observer<T>,
+) -> Result<Results<T>, RunError> {
     let task = &run.task;
     let chosen = run.search.chosen(evaluator, task.objective());
     let theta = &chosen.iterate.theta;
@@ -37,7 +38,10 @@ pub(super) fn evaluate<T: CliTask>(
     let watched = match seeds.first().map(|&seed| task.watch(theta, seed)) {
         Some(Ok(watched)) => Some(watched),
         Some(Err(e)) => {
-            eprintln!("warning: no trajectory.csv or {}: {e}", T::PLOT);
+            observer.warning(&format!(
+                "no {} or plot of the held-out episode: {e}",
+                dir::TRAJECTORY
+            ));
             None
         }
         None => None,
@@ -141,41 +145,38 @@ impl<'a> Final<'a> {
     }
 }
 
-/// Writes the results into the run directory, summary.json last: it marks the run complete.
-pub(super) fn write<T: CliTask>(
+/// Writes the results into the run directory, the observer's files with them, summary.json
+/// last: it marks the run complete.
+pub(crate) fn write<T: Task>(
     run: &Prepared<T>,
     evaluator: &dyn Evaluator,
     results: &Results<T>,
+    observer: &mut dyn Observer<T>,
     wall_seconds: f64,
-) -> anyhow::Result<()> {
+) -> Result<(), RunError> {
     let task = &run.task;
     let write = |name: &str, bytes: &[u8]| {
         let path = run.dir.join(name);
-        run_dir::write_atomic(&path, bytes)
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+        dir::write_atomic(&path, bytes).map_err(|e| cannot_write(&path, e))
     };
     let named = |values| NamedParams {
         names: task.param_names(),
         values,
     };
     let theta = &results.chosen.iterate.theta;
-    let params = run_dir::params_toml(T::NAME, named(theta))
-        .map_err(|e| anyhow::anyhow!("{}: {e}", run.dir.join(run_dir::PARAMS).display()))?;
-    write(run_dir::PARAMS, params.as_bytes())?;
+    let params = dir::params_toml(T::NAME, named(theta))
+        .map_err(|e| RunError::failed(format!("{}: {e}", run.dir.join(dir::PARAMS).display())))?;
+    write(dir::PARAMS, params.as_bytes())?;
     if let Some(watched) = &results.watched {
-        write(run_dir::TRAJECTORY, &run_dir::rows_csv(watched.rows())?)?;
-        write(T::PLOT, T::plot(watched)?.as_bytes())?;
+        let csv = dir::rows_csv(watched.rows())
+            .map_err(|e| cannot_write(&run.dir.join(dir::TRAJECTORY), e))?;
+        write(dir::TRAJECTORY, &csv)?;
+    }
+    let finished = results.finished(run);
+    for (name, bytes) in observer.files(&finished)? {
+        write(&name, &bytes)?;
     }
     let history = &run.recorder.checkpoint().history;
-    let last_rollouts = history.last().map_or(0, |r| r.rollouts);
-    let [before, after] = results.evaluation.objectives();
-    let curve = crate::plots::curve_svg(
-        &format!("kestrel {}: learning curve", T::NAME),
-        history,
-        [(0, before), (last_rollouts, after)],
-    )?;
-    write(run_dir::CURVE, curve.as_bytes())?;
-
     let config = task.search_config();
     let counts = run.search.state().counts;
     let summary = Summary {
@@ -208,30 +209,21 @@ pub(super) fn write<T: CliTask>(
         eval: &results.evaluation,
         robot: task.robot_name(),
     };
-    write(
-        run_dir::SUMMARY,
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )
+    let json = serde_json::to_string_pretty(&summary).map_err(RunError::failed)? + "\n";
+    write(dir::SUMMARY, json.as_bytes())?;
+    observer.finished(&finished);
+    Ok(())
 }
 
-/// The terminal's account of a finished run.
-pub(super) fn report<T: CliTask>(run: &Prepared<T>, results: &Results<T>, seconds: f64) {
-    let counts = run.search.state().counts;
-    if failed(&counts) > 0 {
-        eprintln!(
-            "{} of {} search rollouts failed ({} crashed or fell, {} diverged) and were scored \
-             with the task's failure penalty",
-            failed(&counts),
-            counts.rollouts,
-            counts.terminated,
-            counts.diverged
-        );
+impl<T: Task> Results<T> {
+    /// What an observer is shown of the finished run.
+    fn finished<'a>(&'a self, run: &'a Prepared<T>) -> Finished<'a, T> {
+        Finished {
+            dir: &run.dir,
+            history: &run.recorder.checkpoint().history,
+            evaluation: &self.evaluation,
+            watched: self.watched.as_ref(),
+            counts: run.search.state().counts,
+        }
     }
-    eprintln!("{}", results.evaluation);
-    eprintln!("wrote {} in {seconds:.1} s", run.dir.display());
-}
-
-/// Rollouts scored with the failure penalty: ended early by the task or diverged.
-fn failed(counts: &RolloutCounts) -> u64 {
-    counts.terminated + counts.diverged
 }

@@ -15,7 +15,7 @@ use kestrel_optim::IterationRecord;
 use kestrel_tasks::NamedParams;
 use serde::Serialize;
 
-use crate::error::InputError;
+use crate::InputError;
 
 /// The files of a run directory.
 pub const SUMMARY: &str = "summary.json";
@@ -32,9 +32,10 @@ pub const CONFIG: &str = "config.toml";
 /// The resumable state, rewritten after every iteration (see [`crate::checkpoint`]).
 pub const CHECKPOINT: &str = "checkpoint.toml";
 
-/// The hover run's plot of its held-out episode.
+/// The CLI's plot of a hover run's held-out episode (the run's files include the CLI's, so
+/// that `force` leaves none of an earlier run's behind).
 pub const FLIGHT_PLOT: &str = "flight.svg";
-/// The gait run's plot of its held-out episode.
+/// The CLI's plot of a gait run's held-out episode.
 pub const GAIT_PLOT: &str = "gait.svg";
 /// The page `kestrel replay` writes into a run directory by default.
 pub const REPLAY: &str = "replay.html";
@@ -288,8 +289,8 @@ mod tests {
 
     #[test]
     fn params_round_trip_exactly() {
-        let dir = std::env::temp_dir().join(format!("kestrel-params-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let path = dir.join("params.toml");
         let params = NamedParams {
             names: &["a", "b", "c", "d"],
@@ -307,32 +308,30 @@ mod tests {
             values: &[f64::NAN],
         };
         assert!(params_toml("hover", nan).is_err());
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
     fn force_clears_only_run_files() {
-        let dir = std::env::temp_dir().join(format!("kestrel-prepare-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         std::fs::write(dir.join(CHECKPOINT), "x").unwrap();
         std::fs::write(dir.join(GAIT_PLOT), "<svg/>").unwrap();
         std::fs::write(dir.join(REPLAY), "<html/>").unwrap();
         std::fs::write(dir.join("notes.txt"), "mine").unwrap();
-        assert_eq!(state(&dir), DirState::Unfinished);
-        let err = prepare(&dir, false).unwrap_err();
+        assert_eq!(state(dir), DirState::Unfinished);
+        let err = prepare(dir, false).unwrap_err();
         assert!(err.message().contains("--resume"), "{err}");
         std::fs::write(dir.join(SUMMARY), "{}").unwrap();
-        assert_eq!(state(&dir), DirState::Completed);
+        assert_eq!(state(dir), DirState::Completed);
         assert!(
-            prepare(&dir, false)
+            prepare(dir, false)
                 .unwrap_err()
                 .message()
                 .contains("--force")
         );
-        prepare(&dir, true).unwrap();
-        assert_eq!(state(&dir), DirState::Empty);
+        prepare(dir, true).unwrap();
+        assert_eq!(state(dir), DirState::Empty);
         assert!(!dir.join(GAIT_PLOT).exists() && !dir.join(REPLAY).exists());
         assert!(dir.join("notes.txt").exists());
-        std::fs::remove_dir_all(dir).unwrap();
     }
 }

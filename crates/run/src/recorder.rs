@@ -7,13 +7,13 @@ use std::time::Instant;
 use kestrel_optim::{IterationRecord, SearchState};
 
 use crate::checkpoint::Checkpoint;
-use crate::run_dir;
+use crate::{RunError, cannot_write, dir};
 
 /// The longest a checkpoint goes unsynced to disk: what a power loss can cost, at most.
 pub const SYNC_SECONDS: f64 = 10.0;
 
 /// Owns a run's checkpoint and history.csv.
-pub(super) struct Recorder {
+pub(crate) struct Recorder {
     dir: PathBuf,
     checkpoint: Checkpoint,
     last_sync: Instant,
@@ -38,7 +38,11 @@ impl Recorder {
     /// history.csv a view of it). Every iteration survives a killed process; a sync (against
     /// power loss) at most every [`SYNC_SECONDS`] keeps short iterations from waiting on
     /// the disk.
-    pub fn record(&mut self, record: &IterationRecord, state: &SearchState) -> anyhow::Result<()> {
+    pub fn record(
+        &mut self,
+        record: &IterationRecord,
+        state: &SearchState,
+    ) -> Result<(), RunError> {
         self.checkpoint.state = state.clone();
         self.checkpoint.history.push(record.clone());
         let sync = self.last_sync.elapsed().as_secs_f64() >= SYNC_SECONDS;
@@ -46,14 +50,13 @@ impl Recorder {
             self.last_sync = Instant::now();
         }
         self.checkpoint.write_with(&self.dir, sync)?;
-        let path = self.dir.join(run_dir::HISTORY);
-        let csv = run_dir::history_csv(&self.checkpoint.history);
-        run_dir::write_atomic_unsynced(&path, csv.as_bytes())
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+        let path = self.dir.join(dir::HISTORY);
+        let csv = dir::history_csv(&self.checkpoint.history);
+        dir::write_atomic_unsynced(&path, csv.as_bytes()).map_err(|e| cannot_write(&path, e))
     }
 
     /// Rewrites the checkpoint, synced: before a user resumes from it.
-    pub fn write_synced(&self) -> anyhow::Result<()> {
+    pub fn write_synced(&self) -> Result<(), RunError> {
         self.checkpoint.write(&self.dir)
     }
 }

@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 use kestrel_optim::{IterationRecord, SearchState};
 use serde::{Deserialize, Serialize};
 
-use crate::error::InputError;
-use crate::run_dir::{self, CHECKPOINT};
+use crate::dir::{self, CHECKPOINT};
+use crate::{InputError, RunError, cannot_write};
 
 /// The checkpoint file format this kestrel reads and writes.
 pub const FORMAT: u32 = 1;
@@ -91,7 +91,7 @@ impl Checkpoint {
         config: &C,
         inputs: Vec<InputFile>,
         state: SearchState,
-    ) -> anyhow::Result<Self> {
+    ) -> Result<Self, RunError> {
         Ok(Self {
             format: FORMAT,
             kestrel_version: KESTREL_VERSION.to_owned(),
@@ -105,22 +105,22 @@ impl Checkpoint {
     }
 
     /// Writes `dir/checkpoint.toml` atomically and synced to disk.
-    pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
+    pub fn write(&self, dir: &Path) -> Result<(), RunError> {
         self.write_with(dir, true)
     }
 
     /// Writes `dir/checkpoint.toml` atomically; synced to disk only if `sync` (see
-    /// [`run_dir::write_atomic_unsynced`]).
-    pub fn write_with(&self, dir: &Path, sync: bool) -> anyhow::Result<()> {
+    /// [`dir::write_atomic_unsynced`]).
+    pub fn write_with(&self, dir: &Path, sync: bool) -> Result<(), RunError> {
         let path = dir.join(CHECKPOINT);
         let text = toml::to_string(self)
-            .map_err(|e| anyhow::anyhow!("cannot serialise the checkpoint: {e}"))?;
+            .map_err(|e| RunError::failed(format!("cannot serialise the checkpoint: {e}")))?;
         let written = if sync {
-            run_dir::write_atomic(&path, text.as_bytes())
+            dir::write_atomic(&path, text.as_bytes())
         } else {
-            run_dir::write_atomic_unsynced(&path, text.as_bytes())
+            dir::write_atomic_unsynced(&path, text.as_bytes())
         };
-        written.map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+        written.map_err(|e| cannot_write(&path, e))
     }
 
     /// Reads `dir/checkpoint.toml` of a `task` run; a missing, malformed or foreign
@@ -211,11 +211,16 @@ impl Checkpoint {
 }
 
 /// `config` as a TOML table, the form checkpoints store and compare.
-pub fn config_table<C: Serialize>(config: &C) -> anyhow::Result<toml::Table> {
+pub fn config_table<C: Serialize>(config: &C) -> Result<toml::Table, RunError> {
     match toml::Value::try_from(config) {
         Ok(toml::Value::Table(t)) => Ok(t),
-        Ok(other) => anyhow::bail!("the config serialised to a {}", other.type_str()),
-        Err(e) => anyhow::bail!("cannot serialise the config: {e}"),
+        Ok(other) => Err(RunError::failed(format!(
+            "the config serialised to a {}",
+            other.type_str()
+        ))),
+        Err(e) => Err(RunError::failed(format!(
+            "cannot serialise the config: {e}"
+        ))),
     }
 }
 
@@ -299,11 +304,11 @@ mod tests {
 
     #[test]
     fn round_trips_every_bit() {
-        let dir = std::env::temp_dir().join(format!("kestrel-ckpt-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let c = sample();
-        c.write(&dir).unwrap();
-        let back = Checkpoint::read(&dir, "hover").unwrap();
+        c.write(dir).unwrap();
+        let back = Checkpoint::read(dir, "hover").unwrap();
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&back.state.theta), bits(&c.state.theta));
         assert_eq!(back.state.adam, c.state.adam);
@@ -320,28 +325,26 @@ mod tests {
         assert_eq!(back.state.best, c.state.best);
         assert_eq!(back.history[0].halvings, 2);
         assert_eq!(back.history[0].step_scale, 0.25);
-        let err = Checkpoint::read(&dir, "gait").unwrap_err();
+        let err = Checkpoint::read(dir, "gait").unwrap_err();
         assert!(err.message().contains("kestrel hover --resume"), "{err}");
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
     fn damaged_checkpoints_are_input_errors() {
-        let dir = std::env::temp_dir().join(format!("kestrel-ckpt-bad-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let path = dir.join(CHECKPOINT);
-        assert!(Checkpoint::read(&dir, "hover").is_err());
+        assert!(Checkpoint::read(dir, "hover").is_err());
         std::fs::write(&path, "format = 1\ntask = [").unwrap();
-        assert!(Checkpoint::read(&dir, "hover").is_err());
+        assert!(Checkpoint::read(dir, "hover").is_err());
         std::fs::write(&path, "format = 99\n").unwrap();
-        let err = Checkpoint::read(&dir, "hover").unwrap_err();
+        let err = Checkpoint::read(dir, "hover").unwrap_err();
         assert!(err.message().contains("format 99"), "{err}");
         let mut c = sample();
         c.history.clear();
-        c.write(&dir).unwrap();
-        let err = Checkpoint::read(&dir, "hover").unwrap_err();
+        c.write(dir).unwrap();
+        let err = Checkpoint::read(dir, "hover").unwrap_err();
         assert!(err.message().contains("damaged"), "{err}");
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]

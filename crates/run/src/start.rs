@@ -1,23 +1,20 @@
-//! The start of a run: a new one from `--config` and `--set`, or an unfinished one from its
-//! checkpoint (`--resume DIR`). Bad input is refused here, before anything is written.
+//! The start of a run: a new one from its config and overrides, or an unfinished one from
+//! its checkpoint. Bad input is refused here, before anything is written.
 
 use std::path::{Path, PathBuf};
 
 use kestrel_config::file::load;
-use kestrel_config::{ConfigFile, ConfigSource};
+use kestrel_config::{ConfigFile, ConfigSource, Override};
 use kestrel_optim::{Method, Search};
-use kestrel_tasks::Task;
+use kestrel_tasks::{Task, TaskError};
 
-use super::recorder::Recorder;
-use super::{CliTask, check_iterations};
 use crate::checkpoint::{Checkpoint, InputFile, config_table, first_difference};
-use crate::cli::SearchArgs;
-use crate::commands::{build_task, check_input_files};
-use crate::error::InputError;
-use crate::run_dir::{self, DirState};
+use crate::dir::{self, DirState};
+use crate::recorder::Recorder;
+use crate::{InputError, RunError, cannot_write};
 
 /// A run ready to search: fresh or resumed.
-pub(super) struct Prepared<T: Task> {
+pub(crate) struct Prepared<T: Task> {
     /// The task, built once.
     pub task: T,
     /// The run directory.
@@ -28,47 +25,16 @@ pub(super) struct Prepared<T: Task> {
     pub recorder: Recorder,
 }
 
-impl<T: Task> Prepared<T> {
-    /// The line announcing the run.
-    pub fn banner(&self, name: &str, workers: &str) -> String {
-        let config = self.task.search_config();
-        let resumed = match self.recorder.checkpoint().resumed_at.last() {
-            Some(i) => format!(", resumed at iteration {i}"),
-            None => String::new(),
-        };
-        format!(
-            "kestrel {name}: {} search, {} seeding, {} iterations{resumed}, {workers} -> {}",
-            config.method.name(),
-            config.seeding.name(),
-            config.iterations,
-            self.dir.display()
-        )
-    }
-}
-
-/// `--print-config`: the fully resolved config, and nothing run.
-pub(super) fn print_config<T: Task>(args: &SearchArgs) -> anyhow::Result<()> {
-    let path = args
-        .config
-        .as_deref()
-        .ok_or_else(|| InputError::new("--print-config needs --config FILE"))?;
-    let (config, _) = load::<T::Config>(path, &args.overrides)?;
-    print!("{}", toml::to_string(&config)?);
-    Ok(())
-}
-
-/// A new run from `--config` and `--set`.
-pub(super) fn start<T: CliTask>(args: &SearchArgs) -> anyhow::Result<Prepared<T>> {
-    let path = args.config.as_deref().ok_or_else(|| {
-        InputError::new(format!(
-            "kestrel {} needs --config FILE (or --resume DIR)",
-            T::NAME
-        ))
-    })?;
-    let (config, source) = load::<T::Config>(path, &args.overrides)?;
+/// A new run of the config at `path` with `overrides`, into `out`.
+pub(crate) fn start<T: Task>(
+    path: &Path,
+    overrides: &[Override],
+    out: Option<&Path>,
+    force: bool,
+) -> Result<Prepared<T>, RunError> {
+    let (config, source) = load::<T::Config>(path, overrides).map_err(InputError::from)?;
     let inputs = fingerprint_inputs(&config, &source)?;
     let task: T = build_task(config.clone(), &source)?;
-    check_iterations(task.search_config().iterations, &source)?;
     check_method(&task, &source)?;
     let search = Search::new(
         task.search_config().clone(),
@@ -78,15 +44,12 @@ pub(super) fn start<T: CliTask>(args: &SearchArgs) -> anyhow::Result<Prepared<T>
     .map_err(|e| InputError::new(format!("{}: {e}", source.path().display())))?;
 
     // The directory last: bad input never leaves one behind.
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| run_dir::default_dir(T::NAME));
-    run_dir::prepare(&dir, args.force)?;
+    let dir = out.map_or_else(|| dir::default_dir(T::NAME), Path::to_path_buf);
+    dir::prepare(&dir, force)?;
     let checkpoint = Checkpoint::new(T::NAME, &config, inputs, search.state().clone())?;
-    let path = dir.join(run_dir::CONFIG);
-    run_dir::write_atomic(&path, toml::to_string(&config)?.as_bytes())
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+    let path = dir.join(dir::CONFIG);
+    let text = toml::to_string(&config).map_err(RunError::failed)?;
+    dir::write_atomic(&path, text.as_bytes()).map_err(|e| cannot_write(&path, e))?;
     let recorder = Recorder::new(dir.clone(), checkpoint);
     // The directory is resumable from the start.
     recorder.write_synced()?;
@@ -96,6 +59,41 @@ pub(super) fn start<T: CliTask>(args: &SearchArgs) -> anyhow::Result<Prepared<T>
         search,
         recorder,
     })
+}
+
+/// Checks that every file `config` names exists; the error points at the key naming it.
+pub fn check_input_files<C: ConfigFile>(
+    config: &C,
+    source: &ConfigSource,
+) -> Result<(), InputError> {
+    for (key, file) in config.input_files() {
+        if !file.is_file() {
+            return Err(source
+                .error(
+                    &key,
+                    format!(
+                        "names {}, which is not a file (a relative path in a config file is \
+                         relative to that file; given with --set, to the current directory)",
+                        file.display()
+                    ),
+                )
+                .into());
+        }
+    }
+    Ok(())
+}
+
+/// The task for `config`, its config errors located in the config's `source`.
+pub fn build_task<T: Task>(config: T::Config, source: &ConfigSource) -> Result<T, InputError> {
+    T::new(config).map_err(|e| task_error(e, source))
+}
+
+/// A task's refusal as the user sees it: a config error located in `source`.
+pub fn task_error(e: TaskError, source: &ConfigSource) -> InputError {
+    match e {
+        TaskError::Config(e) => source.locate(e).into(),
+        other => InputError::new(other.to_string()),
+    }
 }
 
 /// Checks that every file the config names exists, and fingerprints it for the checkpoint.
@@ -136,31 +134,37 @@ fn check_method<T: Task>(task: &T, source: &ConfigSource) -> Result<(), InputErr
     Ok(())
 }
 
-/// An unfinished run from its checkpoint (`--resume DIR`).
-pub(super) fn resume<T: CliTask>(dir: &Path, args: &SearchArgs) -> anyhow::Result<Prepared<T>> {
+/// The unfinished run in `dir` from its checkpoint; `config` and `overrides`, if given,
+/// must resolve to the run's own config.
+pub(crate) fn resume<T: Task>(
+    dir: &Path,
+    config: Option<&Path>,
+    overrides: &[Override],
+) -> Result<Prepared<T>, RunError> {
     check_unfinished(dir)?;
     let mut checkpoint = Checkpoint::read(dir, T::NAME)?;
-    let file = dir.join(run_dir::CHECKPOINT);
+    let file = dir.join(dir::CHECKPOINT);
     let damaged = |what: String| {
         InputError::new(format!(
             "{}: {what} (the checkpoint is damaged)",
             file.display()
         ))
     };
-    let config: T::Config = serde_path_to_error::deserialize(toml::Value::Table(
+    let run_config: T::Config = serde_path_to_error::deserialize(toml::Value::Table(
         checkpoint.config.clone(),
     ))
     .map_err(|e| {
         let key = e.path().to_string();
         damaged(format!("key `config.{key}`: {}", e.into_inner()))
     })?;
-    config
+    run_config
         .validate()
         .map_err(|e| damaged(format!("key `config.{}` {}", e.key, e.expected)))?;
-    check_same_config::<T>(&checkpoint, dir, args)?;
+    check_same_config::<T>(&checkpoint, dir, config, overrides)?;
     checkpoint.check_inputs(dir)?;
 
-    let task = T::new(config).map_err(|e| InputError::new(format!("{}: {e}", file.display())))?;
+    let task =
+        T::new(run_config).map_err(|e| InputError::new(format!("{}: {e}", file.display())))?;
     let search = Search::resume(
         task.search_config().clone(),
         task.space().clone(),
@@ -182,28 +186,29 @@ pub(super) fn resume<T: CliTask>(dir: &Path, args: &SearchArgs) -> anyhow::Resul
 /// Refuses a directory that holds no unfinished run.
 fn check_unfinished(dir: &Path) -> Result<(), InputError> {
     let shown = dir.display();
-    match run_dir::state(dir) {
+    match dir::state(dir) {
         DirState::Completed => Err(InputError::new(format!(
             "{shown}: the run is complete ({} exists): nothing to resume",
-            run_dir::SUMMARY
+            dir::SUMMARY
         ))),
         DirState::Empty => Err(InputError::new(format!(
             "{shown}: no {}: not the directory of an unfinished kestrel run",
-            run_dir::CHECKPOINT
+            dir::CHECKPOINT
         ))),
         DirState::Unfinished => Ok(()),
     }
 }
 
 /// The checkpoint's config is the run's config: one given again must be the same, and
-/// `--set` alone is refused.
+/// overrides alone are refused.
 fn check_same_config<T: Task>(
     checkpoint: &Checkpoint,
     dir: &Path,
-    args: &SearchArgs,
-) -> anyhow::Result<()> {
-    if let Some(path) = &args.config {
-        let (given, _) = load::<T::Config>(path, &args.overrides)?;
+    config: Option<&Path>,
+    overrides: &[Override],
+) -> Result<(), RunError> {
+    if let Some(path) = config {
+        let (given, _) = load::<T::Config>(path, overrides).map_err(InputError::from)?;
         let given = config_table(&given)?;
         if let Some((key, was, now)) = first_difference(&checkpoint.config, &given) {
             let show = |v: Option<toml::Value>| v.map_or("absent".to_owned(), |v| v.to_string());
@@ -218,12 +223,12 @@ fn check_same_config<T: Task>(
             ))
             .into());
         }
-    } else if let Some(o) = args.overrides.first() {
+    } else if let Some(o) = overrides.first() {
         return Err(InputError::new(format!(
             "--set {}: a resumed run keeps the config it started with ({}); start a new run \
              to change it",
             o.key,
-            dir.join(run_dir::CONFIG).display()
+            dir.join(dir::CONFIG).display()
         ))
         .into());
     }
