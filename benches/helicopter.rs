@@ -91,7 +91,7 @@ fn batch(c: &mut Criterion) {
         group.bench_function(format!("{threads}t"), |b| {
             b.iter_batched(
                 || seeds.clone(),
-                |seeds| black_box(evaluator.evaluate(&task, &WEAK_BASELINE, &seeds)),
+                |seeds| black_box(evaluator.evaluate(&task, &WEAK_BASELINE, &seeds).unwrap()),
                 BatchSize::SmallInput,
             )
         });

@@ -65,7 +65,7 @@ fn batch(c: &mut Criterion) {
     for threads in [1, all] {
         let evaluator = LocalEvaluator::new(threads).unwrap();
         group.bench_function(format!("{threads}t"), |b| {
-            b.iter(|| black_box(evaluator.evaluate(&objective, &gait, &seeds)))
+            b.iter(|| black_box(evaluator.evaluate(&objective, &gait, &seeds).unwrap()))
         });
     }
     group.finish();

@@ -59,8 +59,8 @@ fn main() -> Result<(), OptimError> {
         Control::Continue
     })?;
     let held_out = search.seeds().held_out_seeds(50);
-    let before = evaluator.evaluate(&MassSpring, &[1.0, 0.1], &held_out);
-    let after = evaluator.evaluate(&MassSpring, &search.state().theta, &held_out);
+    let before = evaluator.evaluate(&MassSpring, &[1.0, 0.1], &held_out)?;
+    let after = evaluator.evaluate(&MassSpring, &search.state().theta, &held_out)?;
     println!(
         "held-out mean return: {:.4} -> {:.4}",
         before.mean_return, after.mean_return

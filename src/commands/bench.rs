@@ -123,8 +123,8 @@ impl Fixtures {
             ),
             (&self.gait, &self.gait_params, &self.gait_seeds, "gait"),
         ] {
-            let one = self.one.evaluate(objective, params, seeds);
-            let all = self.all.evaluate(objective, params, seeds);
+            let one = self.one.evaluate(objective, params, seeds)?;
+            let all = self.all.evaluate(objective, params, seeds)?;
             anyhow::ensure!(
                 one.rollouts == all.rollouts,
                 "1-thread and {threads}-thread {what} batches disagree: rollouts are not \
@@ -147,16 +147,16 @@ impl Fixtures {
             &WEAK_BASELINE[..],
             &self.seeds[..],
         );
-        (r.rollouts_1t, r.cpu_1t) = batch_rate(&self.one, hover);
-        (r.rollouts_nt, r.cpu_nt) = batch_rate(&self.all, hover);
+        (r.rollouts_1t, r.cpu_1t) = batch_rate(&self.one, hover)?;
+        (r.rollouts_nt, r.cpu_nt) = batch_rate(&self.all, hover)?;
         r.heli_pipeline = fly_episodes(&mut self.pipeline, PIPELINE_EPISODES)?;
         let (gait, params) = (&self.gait, &self.gait_params);
         r.quad_trot = quad::steps_per_s(&mut self.walker, QUAD_EPISODES, |env, seed| {
             quad::trot(gait, env, params, seed)
         });
         let batch = (gait as &dyn Objective, &params[..], &self.gait_seeds[..]);
-        (r.gait_1t, r.gait_cpu_1t) = batch_rate(&self.one, batch);
-        (r.gait_nt, r.gait_cpu_nt) = batch_rate(&self.all, batch);
+        (r.gait_1t, r.gait_cpu_1t) = batch_rate(&self.one, batch)?;
+        (r.gait_nt, r.gait_cpu_nt) = batch_rate(&self.all, batch)?;
         r.quad_stand = quad::steps_per_s(&mut self.walker, QUAD_EPISODES, |env, seed| {
             quad::stand(gait, env, params, seed)
         });
@@ -241,14 +241,14 @@ fn fly_episodes(env: &mut HoverEnv, episodes: u64) -> anyhow::Result<f64> {
 fn batch_rate(
     evaluator: &dyn Evaluator,
     (objective, params, seeds): (&dyn Objective, &[f64], &[u64]),
-) -> (f64, Option<f64>) {
+) -> Result<(f64, Option<f64>), kestrel_optim::EvaluatorError> {
     let cpu_before = cpu::process_cpu_s();
     let start = Instant::now();
-    let e = evaluator.evaluate(objective, params, seeds);
+    let e = evaluator.evaluate(objective, params, seeds)?;
     let seconds = start.elapsed().as_secs_f64();
     let cpu_after = cpu::process_cpu_s();
     std::hint::black_box(e);
     let n = seeds.len() as f64;
     let cpu = cpu_before.zip(cpu_after).map(|(b, a)| (a - b) / n);
-    (n / seconds, cpu)
+    Ok((n / seconds, cpu))
 }

@@ -38,7 +38,7 @@ fn eval<T: Task>(args: &EvalArgs, evaluators: &impl Evaluators) -> anyhow::Resul
         .episodes
         .map_or(task.held_out_episodes(), |n| n as usize);
     let evaluator = evaluators.for_task(&task, args.threads)?;
-    let report = task.score_report(evaluator.as_ref(), &params, episodes);
+    let report = task.score_report(evaluator.as_ref(), &params, episodes)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

@@ -52,6 +52,7 @@ fn scores(objective: &dyn Objective, points: &[f64], seed: u64) -> Vec<f64> {
     LocalEvaluator::new(2)
         .unwrap()
         .rollouts(objective, points, &jobs)
+        .unwrap()
         .iter()
         .map(|r| r.episode_return)
         .collect()

@@ -6,8 +6,8 @@ use std::thread::ThreadId;
 use std::time::Instant;
 
 use kestrel_optim::{
-    Evaluator, ExploreJob, ExploredRollout, ExploringObjective, Job, LocalEvaluator, Objective,
-    Rollout,
+    Evaluator, EvaluatorError, ExploreJob, ExploredRollout, ExploringObjective, Job,
+    LocalEvaluator, Objective, Rollout,
 };
 
 use crate::comm;
@@ -166,28 +166,31 @@ impl Evaluator for MpiEvaluator {
         self.ranks
     }
 
-    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout> {
+    fn rollouts(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        jobs: &[Job],
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
         let request = Request::Rollouts {
             objective: self.index_of(objective),
             points: points.to_vec(),
             jobs: jobs.to_vec(),
         };
-        let mut out = Vec::with_capacity(jobs.len());
+        let mut out = Ok(Vec::with_capacity(jobs.len()));
         let (bodies, times) = self.exchange(request, jobs.len(), |own| {
             out = self.local.rollouts(objective, points, &jobs[own]);
         });
+        let mut out = out?;
         for (i, body) in bodies.iter().enumerate() {
             let mut r = Reader::new(body);
             for _ in block(jobs.len(), i + 1, self.ranks) {
                 out.push(r.rollout());
             }
-            assert!(
-                r.is_empty(),
-                "kestrel-mpi: a rank sent more rollouts than its block"
-            );
+            whole_block(&r, i + 1)?;
         }
         self.finish(times, out.iter().map(|r| r.steps).collect());
-        out
+        Ok(out)
     }
 
     fn explore(
@@ -197,7 +200,7 @@ impl Evaluator for MpiEvaluator {
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    ) {
+    ) -> Result<(), EvaluatorError> {
         let request = Request::Explore {
             objective: self.index_of(objective),
             params: params.to_vec(),
@@ -206,21 +209,35 @@ impl Evaluator for MpiEvaluator {
         };
         // Rank 0's block into the head of `out`, its buffers reused as one process reuses
         // them; the other blocks are decoded after it.
+        let mut own_block = Ok(());
         let (bodies, times) = self.exchange(request, jobs.len(), |own| {
-            self.local
+            own_block = self
+                .local
                 .explore(objective, params, &jobs[own], sigma, out);
         });
+        own_block?;
         out.resize_with(jobs.len(), ExploredRollout::default);
         for (i, body) in bodies.iter().enumerate() {
             let mut r = Reader::new(body);
             for j in block(jobs.len(), i + 1, self.ranks) {
                 r.explored_into(&mut out[j]);
             }
-            assert!(
-                r.is_empty(),
-                "kestrel-mpi: a rank sent more rollouts than its block"
-            );
+            whole_block(&r, i + 1)?;
         }
         self.finish(times, out.iter().map(|r| r.steps() as u64).collect());
+        Ok(())
+    }
+}
+
+/// A reply must hold its rank's block and nothing more: anything left over means the ranks
+/// disagree about the batch, and its results cannot be trusted.
+fn whole_block(reply: &Reader<'_>, rank: usize) -> Result<(), EvaluatorError> {
+    if reply.is_empty() {
+        Ok(())
+    } else {
+        Err(EvaluatorError::new(
+            format!("MPI rank {rank}"),
+            "sent more rollouts than its block of the batch (the ranks disagree about it)",
+        ))
     }
 }

@@ -40,8 +40,13 @@ pub fn serve(objectives: &[&dyn Objective], local: &LocalEvaluator) -> Served {
             } => {
                 let objective = objective_at(objectives, objective);
                 let mine = &jobs[block(jobs.len(), rank, ranks)];
-                for r in local.rollouts(objective, &points, mine) {
-                    reply.rollout(&r);
+                // A local evaluator runs every batch; a failure here is a bug, and a panic on
+                // a rank aborts the whole job (the panic hook) instead of leaving it hanging.
+                let rollouts = local
+                    .rollouts(objective, &points, mine)
+                    .unwrap_or_else(|e| panic!("kestrel-mpi: {e}"));
+                for r in &rollouts {
+                    reply.rollout(r);
                 }
             }
             Request::Explore {
@@ -54,7 +59,9 @@ pub fn serve(objectives: &[&dyn Objective], local: &LocalEvaluator) -> Served {
                     .as_exploring()
                     .expect("kestrel-mpi: rank 0 explores an objective that cannot explore");
                 let mine = &jobs[block(jobs.len(), rank, ranks)];
-                local.explore(objective, &params, mine, sigma, &mut explored);
+                local
+                    .explore(objective, &params, mine, sigma, &mut explored)
+                    .unwrap_or_else(|e| panic!("kestrel-mpi: {e}"));
                 for r in &explored {
                     reply.explored(r);
                 }

@@ -26,7 +26,7 @@
 //! and under `fixed` seeding an accepted try's score is the next iteration's objective, which
 //! that iteration then need not roll out again.
 
-use crate::{Evaluator, Objective, ParamSpace, RolloutCounts};
+use crate::{Evaluator, EvaluatorError, Objective, ParamSpace, RolloutCounts};
 
 /// The multiplier that makes the first step's predicted gain `g . dx` at most
 /// `gain_fraction * |objective|` (1 if it already is, or if the prediction is not a gain).
@@ -99,7 +99,7 @@ pub(crate) fn backtrack(
     from: &Baseline<'_>,
     mut dx: Vec<f64>,
     max_halvings: u32,
-) -> Tried {
+) -> Result<Tried, EvaluatorError> {
     let mut counts = RolloutCounts::default();
     let mut halvings = 0;
     loop {
@@ -107,17 +107,17 @@ pub(crate) fn backtrack(
         if step_norm == 0.0 {
             break;
         }
-        let score = eval.evaluate(objective, &trial, from.seeds);
+        let score = eval.evaluate(objective, &trial, from.seeds)?;
         counts += score.counts;
         // Not worse is good enough: a step along a flat ridge is still progress. NaN fails.
         if score.mean_return >= from.objective {
-            return Tried {
+            return Ok(Tried {
                 theta: trial,
                 step_norm,
                 objective: Some(score.mean_return),
                 halvings,
                 counts,
-            };
+            });
         }
         if halvings == max_halvings {
             break;
@@ -125,13 +125,13 @@ pub(crate) fn backtrack(
         halvings += 1;
         dx.iter_mut().for_each(|d| *d *= 0.5);
     }
-    Tried {
+    Ok(Tried {
         theta: from.theta.to_vec(),
         step_norm: 0.0,
         objective: None,
         halvings,
         counts,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -166,6 +166,7 @@ mod tests {
             vec![dx],
             max_halvings,
         )
+        .unwrap()
     }
 
     #[test]

@@ -10,7 +10,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Evaluator, Objective, RolloutCounts, SearchConfig, SeedStreams, Seeding};
+use crate::{
+    Evaluator, EvaluatorError, Objective, RolloutCounts, SearchConfig, SeedStreams, Seeding,
+};
 
 /// Which iterate a run ends with (the config's `search.keep`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -100,10 +102,10 @@ pub(crate) fn selection_score(
     config: &SearchConfig,
     seeds: &SeedStreams,
     theta: &[f64],
-) -> (f64, RolloutCounts) {
+) -> Result<(f64, RolloutCounts), EvaluatorError> {
     let set = seeds.selection_seeds(config.selection_episodes());
-    let e = eval.evaluate(objective, theta, &set);
-    (e.mean_return, e.counts)
+    let e = eval.evaluate(objective, theta, &set)?;
+    Ok((e.mean_return, e.counts))
 }
 
 #[cfg(test)]

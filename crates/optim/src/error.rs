@@ -25,6 +25,9 @@ pub enum OptimError {
          (this task's objective does not); use another method"
     )]
     NotExploring,
+    /// The evaluator could not run a batch (see [`EvaluatorError`]).
+    #[error(transparent)]
+    Evaluator(#[from] EvaluatorError),
     /// The rayon thread pool could not be built.
     #[error("could not start {threads} worker threads: {message}")]
     ThreadPool {
@@ -45,5 +48,33 @@ impl OptimError {
     /// ```
     pub fn invalid(key: impl Into<String>, expected: impl Into<String>) -> Self {
         OptimError::Invalid(KeyError::new(key, expected))
+    }
+}
+
+/// A batch an [`Evaluator`](crate::Evaluator) could not run: a worker process died, a
+/// cluster went away, a reply was malformed. It names the worker, so that the message says
+/// where to look.
+///
+/// ```
+/// use kestrel_optim::EvaluatorError;
+/// let e = EvaluatorError::new("MPI rank 3", "sent 5 rollouts for a block of 4");
+/// assert_eq!(e.to_string(), "MPI rank 3 failed: sent 5 rollouts for a block of 4");
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{worker} failed: {message}")]
+pub struct EvaluatorError {
+    /// The worker that failed (`MPI rank 3`, `Ray actor 1 of 4`).
+    pub worker: String,
+    /// What went wrong.
+    pub message: String,
+}
+
+impl EvaluatorError {
+    /// `worker` failed with `message`.
+    pub fn new(worker: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            worker: worker.into(),
+            message: message.into(),
+        }
     }
 }

@@ -11,7 +11,10 @@
 //! Ray) implements the same trait; it needs the same objectives on every process, which is
 //! why objectives are pure functions of a config that every process can build.
 
-use crate::{ExploredRollout, ExploringObjective, Objective, OptimError, Rollout, RolloutStatus};
+use crate::{
+    EvaluatorError, ExploredRollout, ExploringObjective, Objective, OptimError, Rollout,
+    RolloutStatus,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -101,6 +104,10 @@ impl Evaluation {
 /// Implement [`rollouts`](Self::rollouts) and [`explore`](Self::explore); the reductions
 /// ([`evaluate`](Self::evaluate), [`point_means`](Self::point_means)) are provided and sum
 /// in job order, whatever the implementation.
+///
+/// A batch that cannot be run (a worker process died, a cluster went away) is an
+/// [`EvaluatorError`], never made-up results: the search returns it, and the run keeps the
+/// checkpoint of its last completed iteration.
 pub trait Evaluator: Sync {
     /// Worker threads this process runs rollouts on.
     fn threads(&self) -> usize;
@@ -113,7 +120,12 @@ pub trait Evaluator: Sync {
 
     /// Run `jobs` of `objective`; `points` is row-major, `objective.dim()` values per point.
     /// Results are in job order.
-    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout>;
+    fn rollouts(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        jobs: &[Job],
+    ) -> Result<Vec<Rollout>, EvaluatorError>;
 
     /// Run exploring rollouts of `params` into `out`, one per job in job order (`out` is
     /// resized to `jobs.len()`; its buffers are reused, so keep it between calls).
@@ -124,17 +136,22 @@ pub trait Evaluator: Sync {
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    );
+    ) -> Result<(), EvaluatorError>;
 
     /// Score `params` on `seeds` (held-out evaluation, or the current iterate).
-    fn evaluate(&self, objective: &dyn Objective, params: &[f64], seeds: &[u64]) -> Evaluation {
+    fn evaluate(
+        &self,
+        objective: &dyn Objective,
+        params: &[f64],
+        seeds: &[u64],
+    ) -> Result<Evaluation, EvaluatorError> {
         let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { point: 0, seed }).collect();
-        let rollouts = self.rollouts(objective, params, &jobs);
+        let rollouts = self.rollouts(objective, params, &jobs)?;
         let mut sum = 0.0;
         for r in &rollouts {
             sum += r.episode_return;
         }
-        Evaluation {
+        Ok(Evaluation {
             mean_return: if rollouts.is_empty() {
                 0.0
             } else {
@@ -142,7 +159,7 @@ pub trait Evaluator: Sync {
             },
             counts: RolloutCounts::of(&rollouts),
             rollouts,
-        }
+        })
     }
 
     /// Mean return of each of `n_points` points over its own scenario seeds
@@ -153,12 +170,12 @@ pub trait Evaluator: Sync {
         points: &[f64],
         n_points: usize,
         seeds_for: &dyn Fn(usize) -> &'s [u64],
-    ) -> (Vec<f64>, RolloutCounts) {
+    ) -> Result<(Vec<f64>, RolloutCounts), EvaluatorError> {
         let mut jobs = Vec::new();
         for point in 0..n_points {
             jobs.extend(seeds_for(point).iter().map(|&seed| Job { point, seed }));
         }
-        let results = self.rollouts(objective, points, &jobs);
+        let results = self.rollouts(objective, points, &jobs)?;
         let mut sums = vec![0.0; n_points];
         let mut per_point = vec![0usize; n_points];
         for (job, r) in jobs.iter().zip(&results) {
@@ -170,7 +187,7 @@ pub trait Evaluator: Sync {
             .zip(&per_point)
             .map(|(s, &c)| if c == 0 { 0.0 } else { s / c as f64 })
             .collect();
-        (means, RolloutCounts::of(&results))
+        Ok((means, RolloutCounts::of(&results)))
     }
 }
 
@@ -186,7 +203,7 @@ pub trait Evaluator: Sync {
 ///     }
 /// }
 /// let eval = LocalEvaluator::new(2).unwrap();
-/// let e = eval.evaluate(&Sum, &[1.0, 2.0], &[0, 10]);
+/// let e = eval.evaluate(&Sum, &[1.0, 2.0], &[0, 10]).unwrap();
 /// assert_eq!(e.returns(), vec![3.0, 13.0]);
 /// assert_eq!(e.mean_return, 8.0);
 /// ```
@@ -235,16 +252,21 @@ impl Evaluator for LocalEvaluator {
         self.pool.current_num_threads()
     }
 
-    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout> {
+    fn rollouts(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        jobs: &[Job],
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
         let dim = objective.dim();
-        self.pool.install(|| {
+        Ok(self.pool.install(|| {
             jobs.par_iter()
                 .map(|job| {
                     let p = &points[job.point * dim..(job.point + 1) * dim];
                     objective.rollout(p, job.seed)
                 })
                 .collect()
-        })
+        }))
     }
 
     fn explore(
@@ -254,7 +276,7 @@ impl Evaluator for LocalEvaluator {
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    ) {
+    ) -> Result<(), EvaluatorError> {
         out.resize_with(jobs.len(), ExploredRollout::default);
         let dim = objective.dim();
         self.pool.install(|| {
@@ -265,5 +287,6 @@ impl Evaluator for LocalEvaluator {
                     objective.explore(params, job.scenario_seed, job.exploration_seed, sigma, o);
                 })
         });
+        Ok(())
     }
 }

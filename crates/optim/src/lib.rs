@@ -57,7 +57,7 @@
 //!
 //! // Score the result on scenarios the search never saw.
 //! let held_out = search.seeds().held_out_seeds(20);
-//! let score = eval.evaluate(&Noisy, &search.state().theta, &held_out);
+//! let score = eval.evaluate(&Noisy, &search.state().theta, &held_out).unwrap();
 //! assert!(score.mean_return > -0.1);
 //! ```
 
@@ -80,7 +80,7 @@ pub mod testing;
 
 pub use best::{Basis, BestIterate, Chosen, Keep};
 pub use config::SearchConfig;
-pub use error::OptimError;
+pub use error::{EvaluatorError, OptimError};
 pub use estimators::{Estimate, Estimator, EstimatorSettings, Method};
 pub use evaluate::{Evaluation, Evaluator, ExploreJob, Job, LocalEvaluator, RolloutCounts};
 pub use objective::{

@@ -4,8 +4,8 @@ use crate::backtrack::{Baseline, Tried, backtrack, first_step_scale, moved};
 use crate::best::{Basis, BestIterate, Chosen, Keep, keep_better, selection_score};
 use crate::step::scaled_step;
 use crate::{
-    AdamState, Estimator, Evaluator, Objective, OptimError, ParamSpace, RolloutCounts,
-    ScenarioPlan, SearchConfig, SeedStreams, Seeding,
+    AdamState, Estimator, Evaluator, EvaluatorError, Objective, OptimError, ParamSpace,
+    RolloutCounts, ScenarioPlan, SearchConfig, SeedStreams, Seeding,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -238,7 +238,7 @@ impl Search {
         )?;
         let mut counts = estimate.counts;
         let center = known.or(estimate.center_return).unwrap_or(f64::NAN);
-        counts += self.consider(eval, objective, center);
+        counts += self.consider(eval, objective, center)?;
         let mut scaled = self.space.to_scaled(&estimate.gradient);
         // A task should score a diverged rollout with a finite penalty; if it did not, a
         // non-finite estimate must not poison theta: skip the step.
@@ -258,7 +258,7 @@ impl Search {
         // The schedule's multiplier joins the state's (first-step) one for this step only.
         let step_scale = self.state.step_scale * self.config.step_fraction(iteration);
         dx.iter_mut().for_each(|d| *d *= step_scale);
-        let tried = self.take_step(eval, objective, center, dx);
+        let tried = self.take_step(eval, objective, center, dx)?;
         counts += tried.counts;
         self.state.theta = tried.theta;
         self.state.iteration += 1;
@@ -287,9 +287,9 @@ impl Search {
         eval: &dyn Evaluator,
         objective: &dyn Objective,
         center: f64,
-    ) -> RolloutCounts {
+    ) -> Result<RolloutCounts, EvaluatorError> {
         if self.config.keep == Keep::Last {
-            return RolloutCounts::default();
+            return Ok(RolloutCounts::default());
         }
         let (score, counts) = match Basis::of(self.config.seeding) {
             Basis::Search => (center, RolloutCounts::default()),
@@ -299,7 +299,7 @@ impl Search {
                 &self.config,
                 &self.seeds,
                 &self.state.theta,
-            ),
+            )?,
         };
         let candidate = BestIterate {
             theta: self.state.theta.clone(),
@@ -307,7 +307,7 @@ impl Search {
             objective: score,
         };
         keep_better(&mut self.state.best, candidate);
-        counts
+        Ok(counts)
     }
 
     /// Moves theta by `dx` (scale units): straight, or with backtracking against `center`,
@@ -318,16 +318,16 @@ impl Search {
         objective: &dyn Objective,
         center: f64,
         dx: Vec<f64>,
-    ) -> Tried {
+    ) -> Result<Tried, EvaluatorError> {
         if self.config.backtracks == 0 || !center.is_finite() {
             let (theta, step_norm) = moved(&self.space, &self.state.theta, &dx);
-            return Tried {
+            return Ok(Tried {
                 theta,
                 step_norm,
                 objective: None,
                 halvings: 0,
                 counts: RolloutCounts::default(),
-            };
+            });
         }
         let plan = self.center_plan(self.state.iteration);
         let from = Baseline {
@@ -342,13 +342,13 @@ impl Search {
             &from,
             dx,
             self.config.backtracks,
-        );
+        )?;
         // Only under `fixed` seeding are the next iteration's scenarios these ones; if no try
         // was taken, theta and its score are as they were.
         if self.config.seeding == Seeding::Fixed {
             self.state.objective = Some(tried.objective.unwrap_or(center));
         }
-        tried
+        Ok(tried)
     }
 
     /// The scenarios theta is scored on at `iteration` (the estimate's point 0).
@@ -360,27 +360,31 @@ impl Search {
     /// The iterate the run ends with (`keep`): the best evaluated, the final iterate
     /// included (scored here where it has not been: on the search's scenarios under `fixed`
     /// seeding, on the selection set otherwise), or the last.
-    pub fn chosen(&self, eval: &dyn Evaluator, objective: &dyn Objective) -> Chosen {
+    pub fn chosen(
+        &self,
+        eval: &dyn Evaluator,
+        objective: &dyn Objective,
+    ) -> Result<Chosen, EvaluatorError> {
         let last = |objective| BestIterate {
             theta: self.state.theta.clone(),
             iteration: self.state.iteration,
             objective,
         };
         if self.config.keep == Keep::Last {
-            return Chosen {
+            return Ok(Chosen {
                 iterate: last(f64::NAN),
                 keep: Keep::Last,
                 basis: None,
                 episodes: 0,
                 counts: RolloutCounts::default(),
-            };
+            });
         }
         let basis = Basis::of(self.config.seeding);
         let (score, counts, episodes) = match (basis, self.state.objective) {
             (Basis::Search, Some(known)) => (known, RolloutCounts::default(), self.config.episodes),
             (Basis::Search, None) => {
                 let plan = self.center_plan(self.state.iteration);
-                let e = eval.evaluate(objective, &self.state.theta, plan.seeds_for(0));
+                let e = eval.evaluate(objective, &self.state.theta, plan.seeds_for(0))?;
                 (e.mean_return, e.counts, self.config.episodes)
             }
             (Basis::Selection, _) => {
@@ -390,20 +394,20 @@ impl Search {
                     &self.config,
                     &self.seeds,
                     &self.state.theta,
-                );
+                )?;
                 (score, counts, self.config.selection_episodes())
             }
         };
         let mut best = self.state.best.clone();
         keep_better(&mut best, last(score));
-        Chosen {
+        Ok(Chosen {
             // Nothing scored finite: the last iterate, as without bookkeeping.
             iterate: best.unwrap_or_else(|| last(score)),
             keep: Keep::Best,
             basis: Some(basis),
             episodes,
             counts,
-        }
+        })
     }
 
     /// Run the remaining iterations, calling `callback` after each with its record and the

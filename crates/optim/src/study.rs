@@ -305,7 +305,7 @@ pub fn reference_gradient(
     let jobs: Vec<Job> = (0..2 * n)
         .flat_map(|point| seeds.iter().map(move |&seed| Job { point, seed }))
         .collect();
-    let results = eval.rollouts(objective, &points, &jobs);
+    let results = eval.rollouts(objective, &points, &jobs)?;
     let mut gradient = vec![0.0; n];
     let mut scaled = vec![0.0; n];
     let mut standard_error = vec![0.0; n];

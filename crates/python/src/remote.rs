@@ -18,17 +18,12 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 
 use kestrel_optim::{
-    Evaluator, ExploreJob, ExploredRollout, ExploringObjective, Job, Objective, Rollout,
+    Evaluator, EvaluatorError, ExploreJob, ExploredRollout, ExploringObjective, Job, Objective,
+    Rollout,
 };
 use kestrel_tasks::Task;
 
 use crate::wire;
-
-/// Unwinds the search when the Python side failed: an `Evaluator` cannot return an error,
-/// and made-up results must never reach a checkpoint. The search's caller catches it and
-/// raises the Python exception left in the [`Failure`] slot; the run directory keeps the
-/// checkpoint of the last completed iteration, so the run can be resumed.
-pub struct RemoteFailed;
 
 /// Where a remote evaluator leaves the Python exception that stopped the search.
 pub type Failure = Arc<Mutex<Option<PyErr>>>;
@@ -82,16 +77,16 @@ impl RemoteEvaluator {
             })
     }
 
-    /// The result, or (on a Python error) the error stored and the search unwound.
-    fn or_fail<R>(&self, result: PyResult<R>) -> R {
-        match result {
-            Ok(r) => r,
-            Err(e) => {
-                *self.failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
-                // resume_unwind, not panic!: no panic message, no hook; caught by search.
-                std::panic::resume_unwind(Box::new(RemoteFailed))
-            }
-        }
+    /// The result, or (on a Python error) the exception kept for the search's caller to
+    /// raise as it was, and an error value that ends the search: made-up results must
+    /// never reach a checkpoint, and the run directory keeps the checkpoint of the last
+    /// completed iteration, so the run can be resumed.
+    fn or_fail<R>(&self, result: PyResult<R>) -> Result<R, EvaluatorError> {
+        result.map_err(|e| {
+            let error = EvaluatorError::new("the Python evaluator", e.to_string());
+            *self.failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+            error
+        })
     }
 
     fn call_rollouts(
@@ -149,7 +144,12 @@ impl Evaluator for RemoteEvaluator {
         self.threads
     }
 
-    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout> {
+    fn rollouts(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        jobs: &[Job],
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
         self.or_fail(self.call_rollouts(objective, points, jobs))
     }
 
@@ -160,7 +160,7 @@ impl Evaluator for RemoteEvaluator {
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    ) {
-        self.or_fail(self.call_explore(objective, params, jobs, sigma, out));
+    ) -> Result<(), EvaluatorError> {
+        self.or_fail(self.call_explore(objective, params, jobs, sigma, out))
     }
 }

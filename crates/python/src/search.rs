@@ -6,7 +6,6 @@
 //! run's stop token, so the run writes its checkpoint and stops. No signal handler of
 //! kestrel's is installed.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
@@ -22,7 +21,7 @@ use kestrel_run::{Observer, Outcome, RunError, RunSpec, Started, StopToken, prog
 use kestrel_tasks::{GaitTask, HoverTask, Task};
 
 use crate::errors::{runtime_error, value_error};
-use crate::remote::{Failure, RemoteEvaluator, RemoteFailed};
+use crate::remote::{Failure, RemoteEvaluator};
 use crate::{convert, pools};
 
 /// Runs the search of the config at `config` (or resumes the run in `resume`) into run
@@ -132,39 +131,27 @@ fn run<T: Task>(py: Python<'_>, spec: &RunSpec, settings: &Settings) -> PyResult
     };
     let stop = StopToken::new();
     let mut face = PythonFace::new(settings.quiet, stop.clone());
-    let outcome = py.detach(|| {
-        catch_unwind(AssertUnwindSafe(|| {
-            kestrel_run::run::<T>(spec, &factory, &mut face, &stop)
-        }))
-    });
+    let outcome = py.detach(|| kestrel_run::run::<T>(spec, &factory, &mut face, &stop));
     // A Ctrl-C during the evaluation, after the last check: run Python's handler now.
     let pending = py.check_signals();
     let kept = failure.lock().unwrap_or_else(|e| e.into_inner()).take();
     match outcome {
-        Ok(Ok(Outcome::Completed { .. })) => pending,
-        Ok(Ok(Outcome::Stopped {
+        Ok(Outcome::Completed { .. }) => pending,
+        Ok(Outcome::Stopped {
             dir,
             iterations_done,
             iterations,
-        })) => Err(stopped::<T>(
+        }) => Err(stopped::<T>(
             face.interrupted.take(),
             &dir,
             iterations_done,
             iterations,
         )),
         // The Python exception that stopped the evaluator is raised as it was.
-        Ok(Err(e)) => Err(kept.unwrap_or_else(|| match e {
+        Err(e) => Err(kept.unwrap_or_else(|| match e {
             RunError::Input(e) => value_error(e),
             other => runtime_error(other),
         })),
-        Err(payload) if payload.is::<RemoteFailed>() => {
-            Err(kept.unwrap_or_else(|| runtime_error("the evaluator failed")))
-        }
-        // A bug: its message as a RuntimeError, never a panic unwinding into Python.
-        Err(payload) => Err(runtime_error(format!(
-            "kestrel panicked: {}",
-            panic_message(payload.as_ref())
-        ))),
     }
 }
 
@@ -195,14 +182,6 @@ fn stopped<T: Task>(
         }),
         None => PyKeyboardInterrupt::new_err(message),
     }
-}
-
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("(no message)")
 }
 
 /// What Python sees of a run: the CLI's banner and log lines on stderr unless `quiet`,

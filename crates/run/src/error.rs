@@ -61,6 +61,19 @@ pub enum RunError {
     /// The checkpoint of the last completed iteration is kept.
     #[error("{0}")]
     Failed(String),
+    /// The evaluator could not run a batch (a worker died); the checkpoint of the last
+    /// completed iteration is kept, so the run can be resumed.
+    #[error(transparent)]
+    Evaluator(#[from] kestrel_optim::EvaluatorError),
+}
+
+impl From<kestrel_optim::OptimError> for RunError {
+    fn from(e: kestrel_optim::OptimError) -> Self {
+        match e {
+            kestrel_optim::OptimError::Evaluator(e) => Self::Evaluator(e),
+            other => Self::failed(other),
+        }
+    }
 }
 
 impl RunError {

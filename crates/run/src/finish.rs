@@ -31,10 +31,10 @@ pub(crate) fn evaluate<T: Task>(
     observer: &mut dyn Observer<T>,
 ) -> Result<Results<T>, RunError> {
     let task = &run.task;
-    let chosen = run.search.chosen(evaluator, task.objective());
+    let chosen = run.search.chosen(evaluator, task.objective())?;
     let theta = &chosen.iterate.theta;
     let seeds = task.held_out_seeds(task.held_out_episodes());
-    let evaluation = task.evaluate(evaluator, task.initial(), theta, &seeds);
+    let evaluation = task.evaluate(evaluator, task.initial(), theta, &seeds)?;
     let watched = match seeds.first().map(|&seed| task.watch(theta, seed)) {
         Some(Ok(watched)) => Some(watched),
         Some(Err(e)) => {
@@ -58,7 +58,7 @@ pub(crate) fn evaluate<T: Task>(
                 config.episodes,
             );
             evaluator
-                .evaluate(task.objective(), theta, next.seeds_for(0))
+                .evaluate(task.objective(), theta, next.seeds_for(0))?
                 .mean_return
         }
     };

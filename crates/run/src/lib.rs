@@ -173,7 +173,7 @@ fn search<T: Task>(
     let finish = search.run(evaluator, task.objective(), &mut on_iteration);
     match failure {
         Some(e) => Err(e),
-        None => finish.map_err(RunError::failed),
+        None => finish.map_err(RunError::from),
     }
 }
 

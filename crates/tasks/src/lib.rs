@@ -33,7 +33,7 @@
 //! ).unwrap();
 //! search.run(&evaluator, task.objective(), |_, _| kestrel_optim::Control::Continue).unwrap();
 //! let seeds = task.held_out_seeds(4);
-//! let score = task.score(&evaluator, &search.state().theta, &seeds);
+//! let score = task.score(&evaluator, &search.state().theta, &seeds).unwrap();
 //! assert_eq!(score.crashes, 0);
 //! ```
 

@@ -4,7 +4,7 @@
 use std::fmt::{Debug, Display};
 
 use kestrel_config::ConfigFile;
-use kestrel_optim::{Evaluator, Objective, ParamSpace, SearchConfig, SeedStreams};
+use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig, SeedStreams};
 use serde::Serialize;
 
 use crate::TaskError;
@@ -60,8 +60,13 @@ pub trait Task: Sized + Sync {
     /// builds the same config agrees on: what a distributed evaluator numbers them by.
     fn objectives(&self) -> Vec<&dyn Objective>;
 
-    /// Scores `params` on `seeds`.
-    fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> Self::Score;
+    /// Scores `params` on `seeds`; an evaluator that cannot run the batch is an error.
+    fn score(
+        &self,
+        evaluator: &dyn Evaluator,
+        params: &[f64],
+        seeds: &[u64],
+    ) -> Result<Self::Score, EvaluatorError>;
 
     /// The held-out evaluation of a run: `initial` and `theta` on the same `seeds`, plus
     /// whatever else the task reports about the final parameters.
@@ -71,7 +76,7 @@ pub trait Task: Sized + Sync {
         initial: &[f64],
         theta: &[f64],
         seeds: &[u64],
-    ) -> Self::Evaluation;
+    ) -> Result<Self::Evaluation, EvaluatorError>;
 
     /// Runs and records one episode of `params` on scenario `seed`.
     fn watch(&self, params: &[f64], seed: u64) -> Result<Self::Watched, TaskError>;
@@ -94,14 +99,14 @@ pub trait Task: Sized + Sync {
         evaluator: &dyn Evaluator,
         params: &[f64],
         episodes: usize,
-    ) -> ScoreReport<Self::Score> {
+    ) -> Result<ScoreReport<Self::Score>, EvaluatorError> {
         let seeds = self.held_out_seeds(episodes);
-        ScoreReport {
+        Ok(ScoreReport {
             task: Self::NAME,
             episodes,
             length: self.episode_length(),
-            score: self.score(evaluator, params, &seeds),
-        }
+            score: self.score(evaluator, params, &seeds)?,
+        })
     }
 }
 

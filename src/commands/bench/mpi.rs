@@ -84,7 +84,7 @@ pub fn measure(args: &BenchArgs, session: &Session<'_>) -> anyhow::Result<Value>
     let alone = LocalEvaluator::new(ranks * threads)?;
     let spread = session.evaluator(LocalEvaluator::new(threads)?, &tasks.objectives());
     let rounds = usize::from(args.rounds);
-    warm(&tasks, &alone, &spread);
+    warm(&tasks, &alone, &spread)?;
     let hover = compare(&tasks.hover, &alone, &spread, rounds)?;
     let (gait, scaled) = {
         let rows = iterations(&tasks.gait, &alone, &spread, rounds)?;
@@ -124,12 +124,17 @@ rollouts, the others to 8 scenarios per point.";
 
 /// Builds every thread's pooled worlds on both evaluators before anything is timed: the
 /// first batch on a fresh pool would charge its world building to whichever ran first.
-fn warm(tasks: &Tasks, alone: &LocalEvaluator, spread: &MpiEvaluator) {
+fn warm(
+    tasks: &Tasks,
+    alone: &LocalEvaluator,
+    spread: &MpiEvaluator,
+) -> Result<(), kestrel_optim::EvaluatorError> {
     let seeds: Vec<u64> = (0..2 * alone.threads() as u64).collect();
     for evaluator in [alone as &dyn Evaluator, spread] {
-        evaluator.evaluate(tasks.hover.objective(), tasks.hover.initial(), &seeds);
-        evaluator.evaluate(tasks.gait.objective(), tasks.gait.initial(), &seeds);
+        evaluator.evaluate(tasks.hover.objective(), tasks.hover.initial(), &seeds)?;
+        evaluator.evaluate(tasks.gait.objective(), tasks.gait.initial(), &seeds)?;
     }
+    Ok(())
 }
 
 /// [`iterations`], summarised.

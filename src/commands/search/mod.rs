@@ -142,7 +142,9 @@ mod tests {
     //! The driver with a task of its own: nothing in it is hover's or gait's.
     use super::*;
     use kestrel_config::{ConfigFile, ConfigKind, KeyError};
-    use kestrel_optim::{Objective, ParamSpace, Rollout, RolloutStatus, SearchConfig};
+    use kestrel_optim::{
+        EvaluatorError, Objective, ParamSpace, Rollout, RolloutStatus, SearchConfig,
+    };
     use kestrel_tasks::scene::Scene;
     use kestrel_tasks::{EpisodeLength, TaskError};
     use serde::{Deserialize, Serialize};
@@ -269,10 +271,15 @@ mod tests {
         fn objectives(&self) -> Vec<&dyn Objective> {
             vec![&Parabola]
         }
-        fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> ToyScore {
-            ToyScore {
-                objective: evaluator.evaluate(&Parabola, params, seeds).mean_return,
-            }
+        fn score(
+            &self,
+            evaluator: &dyn Evaluator,
+            params: &[f64],
+            seeds: &[u64],
+        ) -> Result<ToyScore, EvaluatorError> {
+            Ok(ToyScore {
+                objective: evaluator.evaluate(&Parabola, params, seeds)?.mean_return,
+            })
         }
         fn evaluate(
             &self,
@@ -280,11 +287,11 @@ mod tests {
             initial: &[f64],
             theta: &[f64],
             seeds: &[u64],
-        ) -> ToyEvaluation {
-            ToyEvaluation {
-                objective: self.score(evaluator, theta, seeds).objective,
-                initial_objective: self.score(evaluator, initial, seeds).objective,
-            }
+        ) -> Result<ToyEvaluation, EvaluatorError> {
+            Ok(ToyEvaluation {
+                objective: self.score(evaluator, theta, seeds)?.objective,
+                initial_objective: self.score(evaluator, initial, seeds)?.objective,
+            })
         }
         fn watch(&self, params: &[f64], _seed: u64) -> Result<ToyWatched, TaskError> {
             let objective = Parabola.rollout(params, 0).episode_return;

@@ -1,6 +1,7 @@
 //! Forward, central and least-squares ("generic points") finite differences.
 
 use super::{Context, Estimate};
+use crate::EvaluatorError;
 use crate::linalg::least_squares;
 use crate::seeding::Stream;
 use rand_distr::{Distribution, StandardNormal};
@@ -10,7 +11,7 @@ fn center_of(means: &[f64], scored: bool) -> Option<f64> {
 }
 
 /// Forward differences; where `theta + h` would leave the bounds, a backward difference.
-pub fn forward(ctx: &Context<'_>) -> Estimate {
+pub fn forward(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let mut points = ctx.theta.to_vec();
     let mut steps = vec![0.0; n];
@@ -26,7 +27,7 @@ pub fn forward(ctx: &Context<'_>) -> Estimate {
         steps[j] = p[j] - ctx.theta[j];
         points.extend_from_slice(&p);
     }
-    let (means, counts) = ctx.point_means(&points, true);
+    let (means, counts) = ctx.point_means(&points, true)?;
     let gradient = (0..n)
         .map(|j| {
             if steps[j] == 0.0 {
@@ -36,15 +37,15 @@ pub fn forward(ctx: &Context<'_>) -> Estimate {
             }
         })
         .collect();
-    Estimate {
+    Ok(Estimate {
         gradient,
         center_return: Some(means[0]),
         counts,
-    }
+    })
 }
 
 /// Central differences, each side clamped into the bounds.
-pub fn central(ctx: &Context<'_>) -> Estimate {
+pub fn central(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let mut points = ctx.theta.to_vec();
     let mut widths = vec![0.0; n];
@@ -59,7 +60,7 @@ pub fn central(ctx: &Context<'_>) -> Estimate {
             points.extend_from_slice(&p);
         }
     }
-    let (means, counts) = ctx.point_means(&points, false);
+    let (means, counts) = ctx.point_means(&points, false)?;
     let gradient = (0..n)
         .map(|j| {
             if widths[j] == 0.0 {
@@ -69,17 +70,17 @@ pub fn central(ctx: &Context<'_>) -> Estimate {
             }
         })
         .collect();
-    Estimate {
+    Ok(Estimate {
         gradient,
         center_return: center_of(&means, ctx.score_center),
         counts,
-    }
+    })
 }
 
 /// Least squares over `m` Gaussian perturbations of size `eps` (per coordinate, in scale
 /// units): random directions are "generic points" with probability 1, so the system has full
 /// rank once `m >= n`.
-pub fn regression(ctx: &Context<'_>) -> Estimate {
+pub fn regression(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let m = ctx.settings.perturbations;
     let mut rng = ctx.seeds.rng(Stream::Perturbation, ctx.iteration);
@@ -93,11 +94,11 @@ pub fn regression(ctx: &Context<'_>) -> Estimate {
         }
         ctx.push_perturbed(&mut points, &delta, &mut design[i * n..(i + 1) * n]);
     }
-    let (means, counts) = ctx.point_means(&points, true);
+    let (means, counts) = ctx.point_means(&points, true)?;
     let rhs: Vec<f64> = (0..m).map(|i| means[i + 1] - means[0]).collect();
-    Estimate {
+    Ok(Estimate {
         gradient: least_squares(&design, m, n, &rhs),
         center_return: Some(means[0]),
         counts,
-    }
+    })
 }

@@ -1,6 +1,7 @@
 //! Kohl & Stone's policy-gradient search (ICRA 2004), as `aibo-gait.md` describes it.
 
 use super::{Context, Estimate};
+use crate::EvaluatorError;
 use crate::seeding::Stream;
 use rand::RngExt;
 
@@ -11,7 +12,7 @@ use rand::RngExt;
 /// Returned as a gradient in natural units, `A_j / (2 eps scale_j)` (a central difference of
 /// group means), so the step rules apply unchanged; with the normalised rule the step is
 /// Kohl & Stone's `eta * A / |A|` in units of eps.
-pub fn estimate(ctx: &Context<'_>) -> Estimate {
+pub fn estimate(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let t = ctx.settings.perturbations;
     let mut rng = ctx.seeds.rng(Stream::Perturbation, ctx.iteration);
@@ -27,7 +28,7 @@ pub fn estimate(ctx: &Context<'_>) -> Estimate {
         }
         ctx.push_perturbed(&mut points, &delta, &mut actual);
     }
-    let (means, counts) = ctx.point_means(&points, false);
+    let (means, counts) = ctx.point_means(&points, false)?;
     let gradient = (0..n)
         .map(|j| {
             let mut sum = [0.0; 3];
@@ -52,9 +53,9 @@ pub fn estimate(ctx: &Context<'_>) -> Estimate {
             }
         })
         .collect();
-    Estimate {
+    Ok(Estimate {
         gradient,
         center_return: ctx.score_center.then(|| means[0]),
         counts,
-    }
+    })
 }

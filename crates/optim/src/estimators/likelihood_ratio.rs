@@ -2,6 +2,7 @@
 //! (REINFORCE over an exploring policy).
 
 use super::{Context, Estimate};
+use crate::EvaluatorError;
 use crate::seeding::Stream;
 use crate::{ExploreJob, ExploredRollout, ExploringObjective, RolloutCounts, Seeding};
 use rand_distr::{Distribution, StandardNormal};
@@ -14,7 +15,7 @@ use rand_distr::{Distribution, StandardNormal};
 /// part of the two returns (the baseline) cancelled. For a quadratic U the smoothed and true
 /// gradients coincide. Perturbed points are clamped into the bounds, which biases the
 /// estimate for parameters within a few sigma of a bound.
-pub fn parameter(ctx: &Context<'_>) -> Estimate {
+pub fn parameter(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let pairs = ctx.settings.perturbations;
     let sigma = ctx.settings.sigma;
@@ -33,7 +34,7 @@ pub fn parameter(ctx: &Context<'_>) -> Estimate {
         let minus: Vec<f64> = delta.iter().map(|d| -d).collect();
         ctx.push_perturbed(&mut points, &minus, &mut actual);
     }
-    let (means, counts) = ctx.point_means(&points, false);
+    let (means, counts) = ctx.point_means(&points, false)?;
     let mut gradient = vec![0.0; n];
     for i in 0..pairs {
         let diff = means[1 + 2 * i] - means[2 + 2 * i];
@@ -44,11 +45,11 @@ pub fn parameter(ctx: &Context<'_>) -> Estimate {
     for (j, g) in gradient.iter_mut().enumerate() {
         *g /= 2.0 * sigma * ctx.space.scale()[j] * pairs as f64;
     }
-    Estimate {
+    Ok(Estimate {
         gradient,
         center_return: ctx.score_center.then(|| means[0]),
         counts,
-    }
+    })
 }
 
 /// Action-space likelihood ratio (REINFORCE): `episodes` scenarios, each explored
@@ -66,7 +67,7 @@ pub fn action(
     objective: &dyn ExploringObjective,
     explored: &mut Vec<ExploredRollout>,
     reward_to_go: &mut Vec<Vec<f64>>,
-) -> Estimate {
+) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let k = ctx.settings.episodes;
     let p = ctx.settings.perturbations;
@@ -81,7 +82,7 @@ pub fn action(
         })
         .collect();
     ctx.eval
-        .explore(objective, ctx.theta, &jobs, ctx.settings.sigma, explored);
+        .explore(objective, ctx.theta, &jobs, ctx.settings.sigma, explored)?;
     let mut counts = RolloutCounts::default();
     for rollout in explored.iter() {
         counts.record(rollout.status, rollout.steps() as u64);
@@ -89,7 +90,7 @@ pub fn action(
     let center_return = if ctx.score_center {
         let e = ctx
             .eval
-            .evaluate(ctx.objective, ctx.theta, plan.seeds_for(0));
+            .evaluate(ctx.objective, ctx.theta, plan.seeds_for(0))?;
         counts += e.counts;
         Some(e.mean_return)
     } else {
@@ -115,11 +116,11 @@ pub fn action(
     for g in &mut gradient {
         *g /= m;
     }
-    Estimate {
+    Ok(Estimate {
         gradient,
         center_return,
         counts,
-    }
+    })
 }
 
 /// Each rollout's reward-to-go `G_t = sum_{t' >= t} r_t'`, into buffers kept between calls.

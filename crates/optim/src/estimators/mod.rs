@@ -10,8 +10,8 @@ mod kohl_stone;
 mod likelihood_ratio;
 
 use crate::{
-    Evaluator, ExploredRollout, Objective, OptimError, ParamSpace, RolloutCounts, SeedStreams,
-    Seeding,
+    Evaluator, EvaluatorError, ExploredRollout, Objective, OptimError, ParamSpace, RolloutCounts,
+    SeedStreams, Seeding,
 };
 use kestrel_config::KeyError;
 use serde::{Deserialize, Serialize};
@@ -248,7 +248,11 @@ pub(crate) struct Context<'a> {
 impl Context<'_> {
     /// Mean return of each point of `points` (row-major, point 0 = theta) on the iteration's
     /// scenarios; point 0 is only run when `need_center` or the center is to be scored.
-    pub fn point_means(&self, points: &[f64], need_center: bool) -> (Vec<f64>, RolloutCounts) {
+    pub fn point_means(
+        &self,
+        points: &[f64],
+        need_center: bool,
+    ) -> Result<(Vec<f64>, RolloutCounts), EvaluatorError> {
         let dim = self.space.dim();
         let n_points = points.len() / dim;
         let plan = self.seeds.scenario_plan(
@@ -345,7 +349,7 @@ impl Estimator {
                     &mut self.reward_to_go,
                 )
             }
-        };
+        }?;
         Ok(estimate)
     }
 }

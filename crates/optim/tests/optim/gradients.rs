@@ -86,7 +86,7 @@ fn linear_quadratic_closed_form_matches_simulation() {
     let lq = LinearQuadratic;
     let eval = evaluator();
     let seeds = SeedStreams::new(5).held_out_seeds(20_000);
-    let sim = eval.evaluate(&lq, &THETA, &seeds);
+    let sim = eval.evaluate(&lq, &THETA, &seeds).unwrap();
     let sd = (sim
         .returns()
         .iter()

@@ -39,7 +39,9 @@ fn run(config: &SearchConfig, threads: usize) -> Search {
 }
 
 fn chosen(search: &Search) -> Chosen {
-    search.chosen(&LocalEvaluator::new(2).unwrap(), &quadratic())
+    search
+        .chosen(&LocalEvaluator::new(2).unwrap(), &quadratic())
+        .unwrap()
 }
 
 fn objectives(search: &Search) -> Vec<f64> {
@@ -103,6 +105,7 @@ fn a_fixed_seeding_run_ends_with_its_best_iterate() {
         .to_vec();
     let last = eval
         .evaluate(&quadratic(), &search.state().theta, &fixed)
+        .unwrap()
         .mean_return;
     let best = h.iter().copied().chain([last]).fold(f64::MIN, f64::max);
     assert_eq!(c.iterate.objective, best);
@@ -114,7 +117,9 @@ fn a_fixed_seeding_run_ends_with_its_best_iterate() {
         "the oscillation's best is not its last point: {h:?}"
     );
     // The chosen parameters score their objective on the search's scenarios.
-    let rescored = eval.evaluate(&quadratic(), &c.iterate.theta, &fixed);
+    let rescored = eval
+        .evaluate(&quadratic(), &c.iterate.theta, &fixed)
+        .unwrap();
     assert_eq!(rescored.mean_return, c.iterate.objective);
 }
 
@@ -137,7 +142,11 @@ fn under_common_seeding_the_best_is_chosen_on_a_selection_set_the_search_never_s
     let held_out = search.seeds().held_out_seeds(1000);
     assert!(set.iter().all(|s| !held_out.contains(s)));
     let eval = LocalEvaluator::new(1).unwrap();
-    let score = |theta: &[f64]| eval.evaluate(&quadratic(), theta, &set).mean_return;
+    let score = |theta: &[f64]| {
+        eval.evaluate(&quadratic(), theta, &set)
+            .unwrap()
+            .mean_return
+    };
     assert_eq!(c.iterate.objective, score(&c.iterate.theta));
     assert!(c.iterate.objective >= score(&search.state().theta));
     assert!(c.iterate.objective >= score(&[0.0, 0.0]));

@@ -39,6 +39,7 @@ fn every_method_improves_a_noisy_quadratic_on_held_out_seeds() {
             let held_out = search.seeds().held_out_seeds(400);
             let initial = eval
                 .evaluate(&q, &search.state().theta, &held_out)
+                .unwrap()
                 .mean_return;
             assert_eq!(
                 search.run(&eval, &q, |_, _| Control::Continue).unwrap(),
@@ -46,6 +47,7 @@ fn every_method_improves_a_noisy_quadratic_on_held_out_seeds() {
             );
             let last = eval
                 .evaluate(&q, &search.state().theta, &held_out)
+                .unwrap()
                 .mean_return;
             let remaining = (best - last) / (best - initial);
             assert!(

@@ -19,9 +19,29 @@ from typing import Any
 
 import numpy as np
 import ray
-from ray.util import ActorPool
 
-__all__ = ["RayEvaluator"]
+__all__ = ["RayEvaluator", "WorkerFailed"]
+
+
+class WorkerFailed(RuntimeError):
+    """A Ray actor died during a batch (its node went away, it was killed, it ran out of
+    memory). The search stops with this exception; its run directory keeps the checkpoint
+    of the last completed iteration, so ``search(None, resume=out)`` continues it.
+
+    Attributes:
+        actor: the actor's place among the evaluator's actors (0-based).
+        actors: how many actors the evaluator had.
+        actor_id: Ray's id of the actor.
+    """
+
+    def __init__(self, actor: int, actors: int, actor_id: str, cause: BaseException) -> None:
+        super().__init__(
+            f"Ray actor {actor} of {actors} (actor id {actor_id}) failed during a batch: "
+            f"{type(cause).__name__}: {cause}"
+        )
+        self.actor = actor
+        self.actors = actors
+        self.actor_id = actor_id
 
 
 def _task_class(name: str) -> Any:
@@ -69,7 +89,6 @@ class _Session:
 
     def __init__(self, actors: list[Any], threads: int, chunks_per_actor: int) -> None:
         self._actors = actors
-        self._pool = ActorPool(actors)
         self.threads = threads * len(actors)
         self._parts = chunks_per_actor * len(actors)
 
@@ -78,14 +97,9 @@ class _Session:
     ) -> tuple[np.ndarray, ...]:
         """The batch's rollouts in job order: ``(returns, status, steps, metrics)``."""
         points_ref = ray.put(points)
-        chunks = _chunks(len(job_points), self._parts)
-        results = list(
-            self._pool.map(
-                lambda actor, c: actor.rollouts.remote(
-                    index, points_ref, job_points[c], job_seeds[c]
-                ),
-                chunks,
-            )
+        results = self._run(
+            lambda actor, c: actor.rollouts.remote(index, points_ref, job_points[c], job_seeds[c]),
+            _chunks(len(job_points), self._parts),
         )
         if not results:
             return _empty_batch()
@@ -100,14 +114,36 @@ class _Session:
         sigma: float,
     ) -> list[tuple[np.ndarray, np.ndarray, int]]:
         """The exploring rollouts (lr-action) in job order."""
-        chunks = _chunks(len(scenario_seeds), self._parts)
-        results = self._pool.map(
+        results = self._run(
             lambda actor, c: actor.explore.remote(
                 index, params, scenario_seeds[c], exploration_seeds[c], sigma
             ),
-            chunks,
+            _chunks(len(scenario_seeds), self._parts),
         )
         return [item for chunk in results for item in chunk]
+
+
+    def _run(self, submit: Any, chunks: list[slice]) -> list[Any]:
+        """Each chunk's result, in chunk order: chunks go to idle actors as they finish (an
+        actor that finishes early takes more). An actor that dies ends the batch with
+        :class:`WorkerFailed` naming it."""
+        results: list[Any] = [None] * len(chunks)
+        todo = list(reversed(range(len(chunks))))
+        idle = list(reversed(range(len(self._actors))))
+        pending: dict[Any, tuple[int, int]] = {}
+        while todo or pending:
+            while todo and idle:
+                actor, chunk = idle.pop(), todo.pop()
+                pending[submit(self._actors[actor], chunks[chunk])] = (chunk, actor)
+            [done], _ = ray.wait(list(pending), num_returns=1)
+            chunk, actor = pending.pop(done)
+            try:
+                results[chunk] = ray.get(done)
+            except ray.exceptions.RayActorError as e:
+                actor_id = self._actors[actor]._actor_id.hex()
+                raise WorkerFailed(actor, len(self._actors), actor_id, e) from e
+            idle.append(actor)
+        return results
 
 
 def _empty_batch() -> tuple[np.ndarray, ...]:

@@ -14,7 +14,7 @@ use kestrel_optim::ExploreJob;
 use kestrel_tasks::{GaitTask, HoverTask, Task};
 
 use super::{Built, replay};
-use crate::errors::value_error;
+use crate::errors::{runtime_error, value_error};
 use crate::{arrays, convert, pools, wire};
 
 macro_rules! task_class {
@@ -126,7 +126,8 @@ macro_rules! task_class {
                 arrays::same_length("seeds", seeds.len(), "params", rows)?;
                 let evaluator = pools::evaluator(threads)?;
                 let task = &self.0.task;
-                let out = py.detach(|| super::returns(&evaluator, task.objective(), &points, &seeds));
+                let out =
+                    py.detach(|| super::returns(&evaluator, task.objective(), &points, &seeds))?;
                 Ok(PyArray1::from_vec(py, out))
             }
 
@@ -145,7 +146,9 @@ macro_rules! task_class {
                 let task = &self.0.task;
                 let episodes = episodes.unwrap_or_else(|| task.held_out_episodes());
                 let evaluator = pools::evaluator(threads)?;
-                let report = py.detach(|| task.score_report(&evaluator, &params, episodes));
+                let report = py
+                    .detach(|| task.score_report(&evaluator, &params, episodes))
+                    .map_err(runtime_error)?;
                 convert::to_python(py, &report)
             }
 

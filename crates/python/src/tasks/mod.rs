@@ -14,7 +14,7 @@ use kestrel_optim::{Evaluator, ExploreJob, ExploredRollout, Job, Objective, Roll
 use kestrel_tasks::Task;
 use pyo3::PyResult;
 
-use crate::errors::value_error;
+use crate::errors::{runtime_error, value_error};
 
 /// A task and the resolved config it was built from (what a Ray actor builds its own from).
 pub struct Built<T: Task> {
@@ -78,17 +78,16 @@ pub fn returns(
     objective: &dyn Objective,
     points: &[f64],
     seeds: &[u64],
-) -> Vec<f64> {
+) -> PyResult<Vec<f64>> {
     let jobs: Vec<Job> = seeds
         .iter()
         .enumerate()
         .map(|(point, &seed)| Job { point, seed })
         .collect();
-    evaluator
+    let rollouts = evaluator
         .rollouts(objective, points, &jobs)
-        .iter()
-        .map(|r| r.episode_return)
-        .collect()
+        .map_err(runtime_error)?;
+    Ok(rollouts.iter().map(|r| r.episode_return).collect())
 }
 
 /// Rollouts of jobs given as two columns (point row, seed), in job order.
@@ -112,7 +111,9 @@ pub fn rollouts(
             })?;
         jobs.push(Job { point, seed });
     }
-    Ok(evaluator.rollouts(objective, points, &jobs))
+    evaluator
+        .rollouts(objective, points, &jobs)
+        .map_err(runtime_error)
 }
 
 /// Exploring rollouts of `params` (lr-action), in job order.
@@ -127,6 +128,8 @@ pub fn explore(
         .as_exploring()
         .ok_or_else(|| value_error("this objective does not explore (lr-action)"))?;
     let mut out = Vec::new();
-    evaluator.explore(exploring, params, jobs, sigma, &mut out);
+    evaluator
+        .explore(exploring, params, jobs, sigma, &mut out)
+        .map_err(runtime_error)?;
     Ok(out)
 }

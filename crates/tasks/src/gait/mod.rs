@@ -15,7 +15,7 @@ pub use score::{GaitEvaluation, GaitScore, RobotSize, RobustnessRow, robustness_
 pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_samples};
 
 use kestrel_config::ConfigFile;
-use kestrel_optim::{Evaluator, Objective, ParamSpace, SearchConfig};
+use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig};
 use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus};
 use kestrel_sim::quadruped::{QuadrupedError, QuadrupedRobot};
 
@@ -110,15 +110,15 @@ impl GaitTask {
         evaluator: &dyn Evaluator,
         params: &[f64],
         seeds: &[u64],
-    ) -> GaitScore {
+    ) -> Result<GaitScore, EvaluatorError> {
         // The hip height the gait asks for: the mean of its front and rear body heights.
         let hip_height = 0.5 * (params[8] + params[9]);
         let leg_length = f64::from(self.robot().legs.leg_length());
-        GaitScore::of(
-            &evaluator.evaluate(objective, params, seeds),
+        Ok(GaitScore::of(
+            &evaluator.evaluate(objective, params, seeds)?,
             leg_length,
             hip_height,
-        )
+        ))
     }
 
     /// The final gait's speed and falls in each setting of the robustness sweep.
@@ -127,16 +127,16 @@ impl GaitTask {
         evaluator: &dyn Evaluator,
         params: &[f64],
         seeds: &[u64],
-    ) -> Vec<RobustnessRow> {
+    ) -> Result<Vec<RobustnessRow>, EvaluatorError> {
         self.sweep
             .iter()
             .map(|(setting, objective)| {
-                let s = self.score_on(objective, evaluator, params, seeds);
-                RobustnessRow {
+                let s = self.score_on(objective, evaluator, params, seeds)?;
+                Ok(RobustnessRow {
                     setting: setting.clone(),
                     speed_m_s: s.speed_m_s,
                     falls: s.falls,
-                }
+                })
             })
             .collect()
     }
@@ -221,7 +221,12 @@ impl Task for GaitTask {
         all
     }
 
-    fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> GaitScore {
+    fn score(
+        &self,
+        evaluator: &dyn Evaluator,
+        params: &[f64],
+        seeds: &[u64],
+    ) -> Result<GaitScore, EvaluatorError> {
         self.score_on(&self.held_out, evaluator, params, seeds)
     }
 
@@ -231,14 +236,14 @@ impl Task for GaitTask {
         initial: &[f64],
         theta: &[f64],
         seeds: &[u64],
-    ) -> GaitEvaluation {
-        let before = self.score(evaluator, initial, seeds);
-        let after = self.score(evaluator, theta, seeds);
+    ) -> Result<GaitEvaluation, EvaluatorError> {
+        let before = self.score(evaluator, initial, seeds)?;
+        let after = self.score(evaluator, theta, seeds)?;
         let sweep_seeds = &seeds[..self.config.eval.robustness_episodes.min(seeds.len())];
         let sweep = if sweep_seeds.is_empty() {
             Vec::new()
         } else {
-            self.robustness(evaluator, theta, sweep_seeds)
+            self.robustness(evaluator, theta, sweep_seeds)?
         };
         let robot = RobotSize {
             mass_kg: f64::from(self.robot().model.mass()),
@@ -246,7 +251,14 @@ impl Task for GaitTask {
             hip_height_m: 0.5 * (theta[8] + theta[9]),
         };
         let length = self.config.env.episode_s;
-        GaitEvaluation::new(&before, &after, seeds.len(), length, sweep, robot)
+        Ok(GaitEvaluation::new(
+            &before,
+            &after,
+            seeds.len(),
+            length,
+            sweep,
+            robot,
+        ))
     }
 
     fn watch(&self, params: &[f64], seed: u64) -> Result<GaitWatched, TaskError> {

@@ -17,7 +17,7 @@ pub use watch::{HoverTrajectoryRow, HoverWatched};
 pub use wind::{WIND_SWEEP, WindRow, wind_settings};
 
 use kestrel_config::{ConfigFile, KeyError};
-use kestrel_optim::{Evaluator, Objective, ParamSpace, SearchConfig};
+use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig};
 use kestrel_sim::helicopter::HelicopterBody;
 
 use crate::params::with_initial;
@@ -57,12 +57,15 @@ impl HoverTask {
         initial: &[f64],
         theta: &[f64],
         seeds: &[u64],
-    ) -> Vec<WindRow> {
+    ) -> Result<Vec<WindRow>, EvaluatorError> {
         self.wind
             .iter()
             .map(|(setting, objective)| {
-                let score = |params| HoverScore::of(&evaluator.evaluate(objective, params, seeds));
-                WindRow::new(setting, &score(initial), &score(theta))
+                let score = |params| {
+                    let e = evaluator.evaluate(objective, params, seeds)?;
+                    Ok::<_, EvaluatorError>(HoverScore::of(&e))
+                };
+                Ok(WindRow::new(setting, &score(initial)?, &score(theta)?))
             })
             .collect()
     }
@@ -138,8 +141,17 @@ impl Task for HoverTask {
         all
     }
 
-    fn score(&self, evaluator: &dyn Evaluator, params: &[f64], seeds: &[u64]) -> HoverScore {
-        HoverScore::of(&evaluator.evaluate(&self.objective, params, seeds))
+    fn score(
+        &self,
+        evaluator: &dyn Evaluator,
+        params: &[f64],
+        seeds: &[u64],
+    ) -> Result<HoverScore, EvaluatorError> {
+        Ok(HoverScore::of(&evaluator.evaluate(
+            &self.objective,
+            params,
+            seeds,
+        )?))
     }
 
     fn evaluate(
@@ -148,17 +160,17 @@ impl Task for HoverTask {
         initial: &[f64],
         theta: &[f64],
         seeds: &[u64],
-    ) -> HoverEvaluation {
-        let before = self.score(evaluator, initial, seeds);
-        let after = self.score(evaluator, theta, seeds);
-        let wind = self.wind_sweep(evaluator, initial, theta, seeds);
-        HoverEvaluation::new(
+    ) -> Result<HoverEvaluation, EvaluatorError> {
+        let before = self.score(evaluator, initial, seeds)?;
+        let after = self.score(evaluator, theta, seeds)?;
+        let wind = self.wind_sweep(evaluator, initial, theta, seeds)?;
+        Ok(HoverEvaluation::new(
             &before,
             &after,
             seeds.len(),
             self.config.env.episode_steps,
             wind,
-        )
+        ))
     }
 
     fn watch(&self, params: &[f64], seed: u64) -> Result<HoverWatched, TaskError> {
@@ -208,13 +220,19 @@ mod tests {
     fn a_score_is_the_same_on_any_thread_count_and_counts_crashes() {
         let task = short_task();
         let seeds = task.held_out_seeds(6);
-        let one = task.score(&LocalEvaluator::new(1).unwrap(), task.initial(), &seeds);
-        let three = task.score(&LocalEvaluator::new(3).unwrap(), task.initial(), &seeds);
+        let one = task
+            .score(&LocalEvaluator::new(1).unwrap(), task.initial(), &seeds)
+            .unwrap();
+        let three = task
+            .score(&LocalEvaluator::new(3).unwrap(), task.initial(), &seeds)
+            .unwrap();
         assert_eq!(one, three);
         assert_eq!(one.crashes, 0);
         // Gains of 1e3 crash the helicopter at once, and the crash penalty is scored.
         let wild = vec![1e3; 12];
-        let crashed = task.score(&LocalEvaluator::new(2).unwrap(), &wild, &seeds);
+        let crashed = task
+            .score(&LocalEvaluator::new(2).unwrap(), &wild, &seeds)
+            .unwrap();
         assert_eq!(crashed.crashes, 6);
         assert!(
             crashed.objective < 100.0 * one.objective,

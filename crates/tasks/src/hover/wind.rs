@@ -90,18 +90,22 @@ mod tests {
         // A gain too high for wind, so that the sweep has crashes to count as well.
         let mut theta = task.initial().to_vec();
         theta[6] *= 12.0;
-        let one = task.evaluate(
-            &LocalEvaluator::new(1).unwrap(),
-            task.initial(),
-            &theta,
-            &seeds,
-        );
-        let three = task.evaluate(
-            &LocalEvaluator::new(3).unwrap(),
-            task.initial(),
-            &theta,
-            &seeds,
-        );
+        let one = task
+            .evaluate(
+                &LocalEvaluator::new(1).unwrap(),
+                task.initial(),
+                &theta,
+                &seeds,
+            )
+            .unwrap();
+        let three = task
+            .evaluate(
+                &LocalEvaluator::new(3).unwrap(),
+                task.initial(),
+                &theta,
+                &seeds,
+            )
+            .unwrap();
         assert_eq!(one, three);
         let bits = |e: &super::super::HoverEvaluation| {
             e.wind
@@ -119,15 +123,17 @@ mod tests {
         let calm = short_task(|_| {});
         let seeds = calm.held_out_seeds(3);
         let eval = LocalEvaluator::new(2).unwrap();
-        let sweep = calm.wind_sweep(&eval, calm.initial(), calm.initial(), &seeds);
+        let sweep = calm
+            .wind_sweep(&eval, calm.initial(), calm.initial(), &seeds)
+            .unwrap();
         for (row, kind) in sweep.iter().zip(WIND_SWEEP) {
             let windy = short_task(|c| c.env.wind.kind = kind);
-            let score = windy.score(&eval, windy.initial(), &seeds);
+            let score = windy.score(&eval, windy.initial(), &seeds).unwrap();
             assert_eq!(row.objective, score.objective, "{}", row.setting);
             assert_eq!(row.initial_objective, score.objective);
             assert_eq!(row.rms_position_m, score.rms_position_m);
             // Wind costs the weak baseline: it scores worse than in calm air.
-            assert!(row.objective < calm.score(&eval, calm.initial(), &seeds).objective);
+            assert!(row.objective < calm.score(&eval, calm.initial(), &seeds).unwrap().objective);
         }
         // Objectives: the search's first, then the sweep's in WIND_SWEEP's order.
         let all = calm.objectives();
