@@ -126,8 +126,8 @@ impl Fixtures {
             ),
             (&self.gait, &self.gait_params, &self.gait_seeds, "gait"),
         ] {
-            let one = self.one.evaluate(objective, params, seeds);
-            let all = self.all.evaluate(objective, params, seeds);
+            let one = self.one.evaluate(objective, params, seeds)?;
+            let all = self.all.evaluate(objective, params, seeds)?;
             anyhow::ensure!(
                 one.rollouts == all.rollouts,
                 "1-thread and {threads}-thread {what} batches disagree: rollouts are not \
@@ -150,17 +150,17 @@ impl Fixtures {
             &WEAK_BASELINE[..],
             &self.seeds[..],
         );
-        (r.rollouts_1t, r.cpu_1t) = batch_rate(&self.one, hover);
-        r.analytic_cost = gradient_seconds(&self.one, &self.hover, &self.seeds) * r.rollouts_1t;
-        (r.rollouts_nt, r.cpu_nt) = batch_rate(&self.all, hover);
+        (r.rollouts_1t, r.cpu_1t) = batch_rate(&self.one, hover)?;
+        r.analytic_cost = gradient_seconds(&self.one, &self.hover, &self.seeds)? * r.rollouts_1t;
+        (r.rollouts_nt, r.cpu_nt) = batch_rate(&self.all, hover)?;
         r.heli_pipeline = fly_episodes(&mut self.pipeline, PIPELINE_EPISODES)?;
         let (gait, params) = (&self.gait, &self.gait_params);
         r.quad_trot = quad::steps_per_s(&mut self.walker, QUAD_EPISODES, |env, seed| {
             quad::trot(gait, env, params, seed)
         });
         let batch = (gait as &dyn Objective, &params[..], &self.gait_seeds[..]);
-        (r.gait_1t, r.gait_cpu_1t) = batch_rate(&self.one, batch);
-        (r.gait_nt, r.gait_cpu_nt) = batch_rate(&self.all, batch);
+        (r.gait_1t, r.gait_cpu_1t) = batch_rate(&self.one, batch)?;
+        (r.gait_nt, r.gait_cpu_nt) = batch_rate(&self.all, batch)?;
         r.quad_stand = quad::steps_per_s(&mut self.walker, QUAD_EPISODES, |env, seed| {
             quad::stand(gait, env, params, seed)
         });
@@ -241,13 +241,17 @@ fn fly_episodes(env: &mut HoverEnv, episodes: u64) -> anyhow::Result<f64> {
 }
 
 /// Seconds per scenario of the weak baseline's analytic gradient on `evaluator`.
-fn gradient_seconds(evaluator: &dyn Evaluator, hover: &HoverObjective, seeds: &[u64]) -> f64 {
+fn gradient_seconds(
+    evaluator: &dyn Evaluator,
+    hover: &HoverObjective,
+    seeds: &[u64],
+) -> Result<f64, kestrel_optim::EvaluatorError> {
     let mut gradients = Vec::new();
     let start = Instant::now();
-    let rollouts = evaluator.gradients(hover, &WEAK_BASELINE, seeds, &mut gradients);
+    let rollouts = evaluator.gradients(hover, &WEAK_BASELINE, seeds, &mut gradients)?;
     let seconds = start.elapsed().as_secs_f64();
     std::hint::black_box((rollouts, gradients));
-    seconds / seeds.len() as f64
+    Ok(seconds / seeds.len() as f64)
 }
 
 /// Rollouts per second of one batch `(objective, params, seeds)` on `evaluator`, and the
@@ -255,14 +259,14 @@ fn gradient_seconds(evaluator: &dyn Evaluator, hover: &HoverObjective, seeds: &[
 fn batch_rate(
     evaluator: &dyn Evaluator,
     (objective, params, seeds): (&dyn Objective, &[f64], &[u64]),
-) -> (f64, Option<f64>) {
+) -> Result<(f64, Option<f64>), kestrel_optim::EvaluatorError> {
     let cpu_before = cpu::process_cpu_s();
     let start = Instant::now();
-    let e = evaluator.evaluate(objective, params, seeds);
+    let e = evaluator.evaluate(objective, params, seeds)?;
     let seconds = start.elapsed().as_secs_f64();
     let cpu_after = cpu::process_cpu_s();
     std::hint::black_box(e);
     let n = seeds.len() as f64;
     let cpu = cpu_before.zip(cpu_after).map(|(b, a)| (a - b) / n);
-    (n / seconds, cpu)
+    Ok((n / seconds, cpu))
 }

@@ -397,8 +397,8 @@ fn analytic_is_refused_where_the_return_has_no_exact_gradient() {
         ],
     );
     // The gait's contacts switch on and off: its return is not differentiable in rapier.
-    let dir = scratch("analytic-gait");
-    let out = dir.join("run");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
     let o = kestrel(&[
         "gait",
         "--config",

@@ -12,8 +12,8 @@
 //! why objectives are pure functions of a config that every process can build.
 
 use crate::{
-    Differentiable, ExploredRollout, ExploringObjective, Objective, OptimError, Rollout,
-    RolloutStatus,
+    Differentiable, EvaluatorError, ExploredRollout, ExploringObjective, Objective, OptimError,
+    Rollout, RolloutStatus,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -104,6 +104,10 @@ impl Evaluation {
 /// Implement [`rollouts`](Self::rollouts) and [`explore`](Self::explore); the reductions
 /// ([`evaluate`](Self::evaluate), [`point_means`](Self::point_means)) are provided and sum
 /// in job order, whatever the implementation.
+///
+/// A batch that cannot be run (a worker process died, a cluster went away) is an
+/// [`EvaluatorError`], never made-up results: the search returns it, and the run keeps the
+/// checkpoint of its last completed iteration.
 pub trait Evaluator: Sync {
     /// Worker threads this process runs rollouts on.
     fn threads(&self) -> usize;
@@ -116,7 +120,12 @@ pub trait Evaluator: Sync {
 
     /// Run `jobs` of `objective`; `points` is row-major, `objective.dim()` values per point.
     /// Results are in job order.
-    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout>;
+    fn rollouts(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        jobs: &[Job],
+    ) -> Result<Vec<Rollout>, EvaluatorError>;
 
     /// Run exploring rollouts of `params` into `out`, one per job in job order (`out` is
     /// resized to `jobs.len()`; its buffers are reused, so keep it between calls).
@@ -127,7 +136,7 @@ pub trait Evaluator: Sync {
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    );
+    ) -> Result<(), EvaluatorError>;
 
     /// One exact gradient of `params` per seed, in seed order: each scenario's rollout and
     /// return gradient (`objective.dim()` values per seed, row-major, in `gradients`).
@@ -140,26 +149,31 @@ pub trait Evaluator: Sync {
         params: &[f64],
         seeds: &[u64],
         gradients: &mut Vec<f64>,
-    ) -> Vec<Rollout> {
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
         let dim = objective.dim();
         gradients.clear();
         gradients.resize(seeds.len() * dim, 0.0);
-        seeds
+        Ok(seeds
             .iter()
             .zip(gradients.chunks_mut(dim))
             .map(|(&seed, out)| objective.gradient(params, seed, out))
-            .collect()
+            .collect())
     }
 
     /// Score `params` on `seeds` (held-out evaluation, or the current iterate).
-    fn evaluate(&self, objective: &dyn Objective, params: &[f64], seeds: &[u64]) -> Evaluation {
+    fn evaluate(
+        &self,
+        objective: &dyn Objective,
+        params: &[f64],
+        seeds: &[u64],
+    ) -> Result<Evaluation, EvaluatorError> {
         let jobs: Vec<Job> = seeds.iter().map(|&seed| Job { point: 0, seed }).collect();
-        let rollouts = self.rollouts(objective, params, &jobs);
+        let rollouts = self.rollouts(objective, params, &jobs)?;
         let mut sum = 0.0;
         for r in &rollouts {
             sum += r.episode_return;
         }
-        Evaluation {
+        Ok(Evaluation {
             mean_return: if rollouts.is_empty() {
                 0.0
             } else {
@@ -167,7 +181,7 @@ pub trait Evaluator: Sync {
             },
             counts: RolloutCounts::of(&rollouts),
             rollouts,
-        }
+        })
     }
 
     /// Mean return of each of `n_points` points over its own scenario seeds
@@ -178,12 +192,12 @@ pub trait Evaluator: Sync {
         points: &[f64],
         n_points: usize,
         seeds_for: &dyn Fn(usize) -> &'s [u64],
-    ) -> (Vec<f64>, RolloutCounts) {
+    ) -> Result<(Vec<f64>, RolloutCounts), EvaluatorError> {
         let mut jobs = Vec::new();
         for point in 0..n_points {
             jobs.extend(seeds_for(point).iter().map(|&seed| Job { point, seed }));
         }
-        let results = self.rollouts(objective, points, &jobs);
+        let results = self.rollouts(objective, points, &jobs)?;
         let mut sums = vec![0.0; n_points];
         let mut per_point = vec![0usize; n_points];
         for (job, r) in jobs.iter().zip(&results) {
@@ -195,7 +209,7 @@ pub trait Evaluator: Sync {
             .zip(&per_point)
             .map(|(s, &c)| if c == 0 { 0.0 } else { s / c as f64 })
             .collect();
-        (means, RolloutCounts::of(&results))
+        Ok((means, RolloutCounts::of(&results)))
     }
 }
 
@@ -211,7 +225,7 @@ pub trait Evaluator: Sync {
 ///     }
 /// }
 /// let eval = LocalEvaluator::new(2).unwrap();
-/// let e = eval.evaluate(&Sum, &[1.0, 2.0], &[0, 10]);
+/// let e = eval.evaluate(&Sum, &[1.0, 2.0], &[0, 10]).unwrap();
 /// assert_eq!(e.returns(), vec![3.0, 13.0]);
 /// assert_eq!(e.mean_return, 8.0);
 /// ```
@@ -260,16 +274,21 @@ impl Evaluator for LocalEvaluator {
         self.pool.current_num_threads()
     }
 
-    fn rollouts(&self, objective: &dyn Objective, points: &[f64], jobs: &[Job]) -> Vec<Rollout> {
+    fn rollouts(
+        &self,
+        objective: &dyn Objective,
+        points: &[f64],
+        jobs: &[Job],
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
         let dim = objective.dim();
-        self.pool.install(|| {
+        Ok(self.pool.install(|| {
             jobs.par_iter()
                 .map(|job| {
                     let p = &points[job.point * dim..(job.point + 1) * dim];
                     objective.rollout(p, job.seed)
                 })
                 .collect()
-        })
+        }))
     }
 
     fn gradients(
@@ -278,17 +297,17 @@ impl Evaluator for LocalEvaluator {
         params: &[f64],
         seeds: &[u64],
         gradients: &mut Vec<f64>,
-    ) -> Vec<Rollout> {
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
         let dim = objective.dim();
         gradients.clear();
         gradients.resize(seeds.len() * dim, 0.0);
-        self.pool.install(|| {
+        Ok(self.pool.install(|| {
             gradients
                 .par_chunks_mut(dim)
                 .zip(seeds.par_iter())
                 .map(|(out, &seed)| objective.gradient(params, seed, out))
                 .collect()
-        })
+        }))
     }
 
     fn explore(
@@ -298,7 +317,7 @@ impl Evaluator for LocalEvaluator {
         jobs: &[ExploreJob],
         sigma: f64,
         out: &mut Vec<ExploredRollout>,
-    ) {
+    ) -> Result<(), EvaluatorError> {
         out.resize_with(jobs.len(), ExploredRollout::default);
         let dim = objective.dim();
         self.pool.install(|| {
@@ -309,5 +328,6 @@ impl Evaluator for LocalEvaluator {
                     objective.explore(params, job.scenario_seed, job.exploration_seed, sigma, o);
                 })
         });
+        Ok(())
     }
 }

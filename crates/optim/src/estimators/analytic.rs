@@ -8,14 +8,14 @@
 //! episode (in dual numbers), so an estimate counts `episodes` rollouts.
 
 use super::{Context, Estimate};
-use crate::{Differentiable, RolloutCounts};
+use crate::{Differentiable, EvaluatorError, RolloutCounts};
 
 /// The analytic gradient at `theta`; `gradients` is a reusable buffer.
 pub fn estimate(
     ctx: &Context<'_>,
     objective: &dyn Differentiable,
     gradients: &mut Vec<f64>,
-) -> Estimate {
+) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let plan = ctx.seeds.scenario_plan(
         ctx.settings.seeding,
@@ -24,7 +24,7 @@ pub fn estimate(
         ctx.settings.episodes,
     );
     let seeds = plan.seeds_for(0);
-    let rollouts = ctx.eval.gradients(objective, ctx.theta, seeds, gradients);
+    let rollouts = ctx.eval.gradients(objective, ctx.theta, seeds, gradients)?;
     let k = rollouts.len() as f64;
     // Sums in seed order, whatever evaluated them.
     let mut gradient = vec![0.0; n];
@@ -36,10 +36,10 @@ pub fn estimate(
         }
     }
     gradient.iter_mut().for_each(|g| *g /= k);
-    Estimate {
+    Ok(Estimate {
         gradient,
         // The gradient's episodes are theta's own: its return on them comes free.
         center_return: Some(total / k),
         counts: RolloutCounts::of(&rollouts),
-    }
+    })
 }

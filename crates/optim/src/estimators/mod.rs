@@ -11,8 +11,8 @@ mod kohl_stone;
 mod likelihood_ratio;
 
 use crate::{
-    Evaluator, ExploredRollout, Objective, OptimError, ParamSpace, RolloutCounts, SeedStreams,
-    Seeding,
+    Evaluator, EvaluatorError, ExploredRollout, Objective, OptimError, ParamSpace, RolloutCounts,
+    SeedStreams, Seeding,
 };
 use kestrel_config::KeyError;
 use serde::{Deserialize, Serialize};
@@ -158,7 +158,7 @@ impl EstimatorSettings {
             ));
         }
         if self.episodes == 0 {
-            return Err(KeyError::new("search.episodes", "must be at least 1"));
+            return Err(KeyError::new("episodes", "must be at least 1"));
         }
         let uses_eps = matches!(
             self.method,
@@ -166,32 +166,32 @@ impl EstimatorSettings {
         );
         if uses_eps && !(self.eps.is_finite() && self.eps > 0.0) {
             return Err(KeyError::new(
-                "search.eps",
+                "eps",
                 format!("must be > 0 (got {})", self.eps),
             ));
         }
         let uses_sigma = matches!(self.method, Method::LrAction | Method::LrParameter);
         if uses_sigma && !(self.sigma.is_finite() && self.sigma > 0.0) {
             return Err(KeyError::new(
-                "search.sigma",
+                "sigma",
                 format!("must be > 0 (got {})", self.sigma),
             ));
         }
         let p = self.perturbations;
         match self.method {
             Method::Regression if p < dim => Err(KeyError::new(
-                "search.perturbations",
+                "perturbations",
                 format!("must be at least the parameter count {dim} for regression (got {p})"),
             )),
             Method::LrAction if p < 2 => Err(KeyError::new(
-                "search.perturbations",
+                "perturbations",
                 format!(
                     "must be at least 2 for lr-action (explorations per scenario, for the \
                      leave-one-out baseline; got {p})"
                 ),
             )),
             Method::LrParameter | Method::KohlStone if p < 1 => Err(KeyError::new(
-                "search.perturbations",
+                "perturbations",
                 format!("must be at least 1 for {} (got {p})", self.method),
             )),
             _ => Ok(()),
@@ -256,7 +256,11 @@ pub(crate) struct Context<'a> {
 impl Context<'_> {
     /// Mean return of each point of `points` (row-major, point 0 = theta) on the iteration's
     /// scenarios; point 0 is only run when `need_center` or the center is to be scored.
-    pub fn point_means(&self, points: &[f64], need_center: bool) -> (Vec<f64>, RolloutCounts) {
+    pub fn point_means(
+        &self,
+        points: &[f64],
+        need_center: bool,
+    ) -> Result<(Vec<f64>, RolloutCounts), EvaluatorError> {
         let dim = self.space.dim();
         let n_points = points.len() / dim;
         let plan = self.seeds.scenario_plan(
@@ -360,7 +364,7 @@ impl Estimator {
                     &mut self.reward_to_go,
                 )
             }
-        };
+        }?;
         Ok(estimate)
     }
 }

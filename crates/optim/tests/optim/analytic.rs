@@ -33,6 +33,7 @@ fn on_fixed_scenarios_it_is_the_exact_pathwise_gradient() {
     assert_eq!(est.counts.rollouts, 16);
     let mean = eval
         .evaluate(&LinearQuadratic, &THETA, plan.seeds_for(0))
+        .unwrap()
         .mean_return;
     assert_eq!(est.center_return, Some(mean));
 }
