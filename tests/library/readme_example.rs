@@ -32,12 +32,17 @@ fn readme_library_example_builds_and_runs_in_a_new_crate() {
              kestrel-policies = {{ path = \"{}\" }}\n\
              kestrel-optim = {{ path = \"{}\" }}\n\n\
              [workspace]\n\n\
+             # kestrel's rapier (vendor/rapier3d/PATCHES.md): the same bits as kestrel, and\n\
+             # nothing to download.\n\
+             [patch.crates-io]\n\
+             rapier3d = {{ path = \"{}\" }}\n\n\
              # Simulation needs optimisation; this matches kestrel's own test profile so the\n\
              # dependencies already built for kestrel's tests are reused.\n\
              [profile.dev]\nopt-level = 3\n",
             crate_path("sim"),
             crate_path("policies"),
-            crate_path("optim")
+            crate_path("optim"),
+            root.join("vendor/rapier3d").display()
         ),
     )
     .unwrap();
