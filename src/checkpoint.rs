@@ -302,8 +302,8 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
         let c = sample();
-        c.write(&dir).unwrap();
-        let back = Checkpoint::read(&dir, "hover").unwrap();
+        c.write(dir).unwrap();
+        let back = Checkpoint::read(dir, "hover").unwrap();
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&back.state.theta), bits(&c.state.theta));
         assert_eq!(back.state.adam, c.state.adam);
@@ -320,7 +320,7 @@ mod tests {
         assert_eq!(back.state.best, c.state.best);
         assert_eq!(back.history[0].halvings, 2);
         assert_eq!(back.history[0].step_scale, 0.25);
-        let err = Checkpoint::read(&dir, "gait").unwrap_err();
+        let err = Checkpoint::read(dir, "gait").unwrap_err();
         assert!(err.message().contains("kestrel hover --resume"), "{err}");
     }
 
@@ -329,16 +329,16 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
         let path = dir.join(CHECKPOINT);
-        assert!(Checkpoint::read(&dir, "hover").is_err());
+        assert!(Checkpoint::read(dir, "hover").is_err());
         std::fs::write(&path, "format = 1\ntask = [").unwrap();
-        assert!(Checkpoint::read(&dir, "hover").is_err());
+        assert!(Checkpoint::read(dir, "hover").is_err());
         std::fs::write(&path, "format = 99\n").unwrap();
-        let err = Checkpoint::read(&dir, "hover").unwrap_err();
+        let err = Checkpoint::read(dir, "hover").unwrap_err();
         assert!(err.message().contains("format 99"), "{err}");
         let mut c = sample();
         c.history.clear();
-        c.write(&dir).unwrap();
-        let err = Checkpoint::read(&dir, "hover").unwrap_err();
+        c.write(dir).unwrap();
+        let err = Checkpoint::read(dir, "hover").unwrap_err();
         assert!(err.message().contains("damaged"), "{err}");
     }
 

@@ -317,19 +317,19 @@ mod tests {
         std::fs::write(dir.join(GAIT_PLOT), "<svg/>").unwrap();
         std::fs::write(dir.join(REPLAY), "<html/>").unwrap();
         std::fs::write(dir.join("notes.txt"), "mine").unwrap();
-        assert_eq!(state(&dir), DirState::Unfinished);
-        let err = prepare(&dir, false).unwrap_err();
+        assert_eq!(state(dir), DirState::Unfinished);
+        let err = prepare(dir, false).unwrap_err();
         assert!(err.message().contains("--resume"), "{err}");
         std::fs::write(dir.join(SUMMARY), "{}").unwrap();
-        assert_eq!(state(&dir), DirState::Completed);
+        assert_eq!(state(dir), DirState::Completed);
         assert!(
-            prepare(&dir, false)
+            prepare(dir, false)
                 .unwrap_err()
                 .message()
                 .contains("--force")
         );
-        prepare(&dir, true).unwrap();
-        assert_eq!(state(&dir), DirState::Empty);
+        prepare(dir, true).unwrap();
+        assert_eq!(state(dir), DirState::Empty);
         assert!(!dir.join(GAIT_PLOT).exists() && !dir.join(REPLAY).exists());
         assert!(dir.join("notes.txt").exists());
     }

@@ -54,7 +54,7 @@ fn readme_library_example_builds_and_runs_in_a_new_crate() {
         .unwrap_or_else(|_| root.join("target"));
     let out = Command::new(env!("CARGO"))
         .args(["run", "--offline", "--quiet"])
-        .current_dir(&dir)
+        .current_dir(dir)
         .env("CARGO_TARGET_DIR", target.join("readme-example"))
         .output()
         .unwrap();

@@ -374,7 +374,10 @@ fn loaded_sections(files: &[String]) -> Sections {
                 recompute_inertia,
             };
             let model = urdf::load(file, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
-            let name = std::path::Path::new(file).file_name().unwrap().display();
+            let name = std::path::Path::new(file)
+                .file_name()
+                .unwrap()
+                .to_string_lossy();
             let heading = format!("== {name} recompute_inertia={recompute_inertia}");
             out.insert(heading, model_fingerprint(&model));
         }

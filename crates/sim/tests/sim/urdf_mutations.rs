@@ -94,7 +94,10 @@ fn assert_mutations_never_panic(paths: &[String]) -> [usize; 2] {
             format!("{info}\n{}", std::backtrace::Backtrace::force_capture());
     }));
     for path in paths {
-        let f = std::path::Path::new(path).file_name().unwrap().display();
+        let f = std::path::Path::new(path)
+            .file_name()
+            .unwrap()
+            .to_string_lossy();
         let text = std::fs::read_to_string(path).unwrap();
         for _ in 0..250 {
             let m = mutate(&text, &mut rng);
