@@ -29,6 +29,14 @@ def test_cma_tunes_the_hover_controller():
     assert "held-out objective: weak baseline -100.22" in out
 
 
+def test_lbfgs_tunes_the_hover_on_the_exact_gradient():
+    pytest.importorskip("scipy")
+    out = run("lbfgs_hover.py", "--iterations", "3", "--episodes", "2")
+    assert "held-out objective: weak baseline -100.22" in out
+    tuned = float(out.split("tuned ")[1].split()[0])
+    assert tuned > -100.22, out
+
+
 def test_the_benchmark_reports_both_rates_and_their_ratio():
     report = json.loads(run("bench_quadruped.py", "--steps", "100", "--rounds", "1"))
     assert report["rust_steps_per_s"] > 0 and report["python_steps_per_s"] > 0

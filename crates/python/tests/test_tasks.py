@@ -118,3 +118,26 @@ def test_bad_arguments_raise_value_or_type_errors_with_kestrels_text(hover, hove
         kestrel_rl.GaitTask.from_config(hover_toml)
     with pytest.raises(ValueError, match="config text"):
         kestrel_rl.HoverTask.from_toml("task = 'hover'\n[env]\nsubsteps = 0\n")
+
+
+def test_hover_gradient_is_the_derivative_of_the_returns_kestrel_flies(hover, hover_toml):
+    seeds = np.arange(3, dtype=np.uint64)
+    params = hover.initial
+    returns, gradients = hover.gradient(params, seeds)
+    assert returns.shape == (3,) and gradients.shape == (3, hover.dim)
+    # The dual-number episode is the rapier episode, to f32 rounding.
+    rapier = hover.evaluate(np.tile(params, (3, 1)), seeds)
+    np.testing.assert_allclose(returns, rapier, rtol=1e-5)
+    # Central differences of rapier's own rollouts along one direction (eps 1e-2 of each
+    # scale: small enough for the truncation error, large against f32 rounding).
+    direction = hover.scales * np.linspace(-1.0, 1.0, hover.dim)
+    eps = 1e-2
+    up = hover.evaluate(np.tile(params + eps * direction, (3, 1)), seeds)
+    down = hover.evaluate(np.tile(params - eps * direction, (3, 1)), seeds)
+    np.testing.assert_allclose(gradients @ direction, (up - down) / (2 * eps), rtol=3e-2)
+    # The pipeline integrator is not the model the gradient differentiates.
+    pipeline = kestrel_rl.HoverTask.from_config(
+        hover_toml, overrides={"env.integrator": "pipeline"}
+    )
+    with pytest.raises(ValueError, match="integrator"):
+        pipeline.gradient(params, seeds)

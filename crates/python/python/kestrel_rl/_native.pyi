@@ -57,7 +57,10 @@ class _Task(Protocol):
         threads: int | None = None,
     ) -> list[_Explored]: ...
 
-class HoverTask(_Task): ...
+class HoverTask(_Task):
+    def gradient(
+        self, params: ArrayLike, seeds: NDArray[np.uint64], threads: int | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 
 class GaitTask(_Task):
     def gait_targets(

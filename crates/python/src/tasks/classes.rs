@@ -17,6 +17,9 @@ use super::{Built, replay};
 use crate::errors::{runtime_error, value_error};
 use crate::{arrays, convert, pools, wire};
 
+/// A batch's returns (`[N]`) and their gradients (`[N, dim]`), as numpy arrays.
+type ReturnsAndGradients<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
+
 macro_rules! task_class {
     ($class:ident, $task:ty, $name:literal, $doc:literal $(, { $($own:tt)* })?) => {
         #[doc = $doc]
@@ -235,7 +238,33 @@ task_class!(
     PyHoverTask,
     HoverTask,
     "HoverTask",
-    "The hover task: the lecture's 12-parameter controller flying the rapier helicopter."
+    "The hover task: the lecture's 12-parameter controller flying the rapier helicopter.",
+    {
+        /// The return of `params` (dim values) on each scenario seed (uint64 `[N]`) and its
+        /// exact gradient with respect to the parameters, as float64 `[N]` and `[N, dim]`:
+        /// forward-mode dual numbers through the whole rollout, as `search.method =
+        /// "analytic"` computes it. A crashed episode's gradient is that of the flight before
+        /// the crash. In Rust on `threads` workers (default: one per core), with the GIL
+        /// released. `ValueError` where the config's integrator is not `"direct"`.
+        #[pyo3(signature = (params, seeds, threads=None))]
+        fn gradient<'py>(
+            &self,
+            py: Python<'py>,
+            params: PyArrayLike1<'py, f64, AllowTypeChange>,
+            seeds: PyReadonlyArray1<'py, u64>,
+            threads: Option<usize>,
+        ) -> PyResult<ReturnsAndGradients<'py>> {
+            let params = arrays::vector("params", &params, Some(self.dim()))?;
+            let seeds = arrays::vector("seeds", &seeds, None)?;
+            let evaluator = pools::evaluator(threads)?;
+            let task = &self.0.task;
+            let (returns, gradients) =
+                py.detach(|| super::gradients(&evaluator, task.objective(), &params, &seeds))?;
+            let rows = returns.len();
+            let gradients = PyArray1::from_vec(py, gradients).reshape([rows, self.dim()])?;
+            Ok((PyArray1::from_vec(py, returns), gradients))
+        }
+    }
 );
 task_class!(
     PyGaitTask,

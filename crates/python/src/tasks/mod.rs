@@ -90,6 +90,30 @@ pub fn returns(
     Ok(rollouts.iter().map(|r| r.episode_return).collect())
 }
 
+/// The return of `params` on each of `seeds` and its exact gradient (`dim` values per seed,
+/// row-major), in seed order: the analytic estimator's batch.
+pub fn gradients(
+    evaluator: &dyn Evaluator,
+    objective: &dyn Objective,
+    params: &[f64],
+    seeds: &[u64],
+) -> PyResult<(Vec<f64>, Vec<f64>)> {
+    let differentiable = objective.as_differentiable().ok_or_else(|| {
+        value_error(
+            "this task's return has no exact gradient here: the analytic gradient \
+             differentiates the direct integrator (env.integrator = \"direct\")",
+        )
+    })?;
+    let mut gradients = Vec::new();
+    let rollouts = evaluator
+        .gradients(differentiable, params, seeds, &mut gradients)
+        .map_err(runtime_error)?;
+    Ok((
+        rollouts.iter().map(|r| r.episode_return).collect(),
+        gradients,
+    ))
+}
+
 /// Rollouts of jobs given as two columns (point row, seed), in job order.
 pub fn rollouts(
     evaluator: &dyn Evaluator,
