@@ -99,15 +99,15 @@ pub fn root(needs: &str) -> Option<PathBuf> {
     }
 }
 
-/// Prints the one skip line ("what needs": a test that also checks the project's own files
-/// runs those and skips only the rest). It goes to the process's standard error directly, not
+/// Prints the one skip line ("the part that needs": a test that also checks the project's
+/// own files runs those and skips only the rest). It goes to the process's standard error directly, not
 /// through `eprintln!`, so that the test harness's output capture does not hide it.
 fn skip(needs: &str) {
     let thread = std::thread::current();
     let test = thread.name().unwrap_or("a test");
     let _ = writeln!(
         std::io::stderr(),
-        "skipped: {test}: what needs {needs} (set {VAR} to the directory holding urdf-corpus/ and mjcf-corpus/ to run it)"
+        "skipped: {test}: the part that needs {needs} (set {VAR} to the directory holding urdf-corpus/ and mjcf-corpus/ to run it)"
     );
 }
 
