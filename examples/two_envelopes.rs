@@ -132,6 +132,12 @@ impl ExploringObjective for Envelopes {
 }
 
 fn main() -> Result<(), OptimError> {
+    randomised_threshold_beats_random_choice();
+    tune_the_threshold()
+}
+
+/// Part 1: on every pair of amounts, the randomised threshold's exact gain is positive.
+fn randomised_threshold_beats_random_choice() {
     println!("Part 1: a randomised threshold beats random choice on every pair");
     println!("(log T ~ N(0, 2^2): switch when the amount seen is below T)\n");
     println!(
@@ -160,7 +166,11 @@ fn main() -> Result<(), OptimError> {
     }
     println!("\nThe gain, (b - a)/2 * P(a < T < b), is positive for every a < b: no assumption");
     println!("on the amounts is needed. It can be tiny for pairs far from T's mass.\n");
+}
 
+/// Part 2: the threshold distribution's mean tuned by likelihood-ratio search, against the
+/// exact optimum.
+fn tune_the_threshold() -> Result<(), OptimError> {
     println!("Part 2: tuning the threshold distribution by likelihood-ratio search");
     println!("(amounts: x log-uniform on [1, 1000] and 2x; log T ~ N(mu, 1))\n");
     let sigma = 1.0;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use kestrel_config::Override;
 
@@ -32,6 +32,34 @@ pub enum Command {
     Bench(BenchArgs),
     /// Write a self-contained HTML page replaying a run's evaluation episode in 3D.
     Replay(ReplayArgs),
+    /// Write a gait run's learned gait as what a robot plays: joint targets over one cycle
+    /// at the control rate, the standing posture and transition, PD gains, torque limits.
+    Export(ExportArgs),
+}
+
+/// Arguments of `kestrel export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A run directory written by `kestrel gait`.
+    #[arg(value_name = "RUN_DIR")]
+    pub run_dir: PathBuf,
+    /// The files' format.
+    #[arg(long, value_enum, default_value_t = ExportFormat::Csv)]
+    pub format: ExportFormat,
+    /// The directory to write (default: RUN_DIR/export).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// What `kestrel export` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// trajectory.csv (a row per control step, a column per joint) and joints.csv.
+    Csv,
+    /// ROS 2: start.yaml and cycle.yaml (trajectory_msgs/msg/JointTrajectory) and
+    /// joints.yaml (ros2_control-style gains and limits).
+    #[value(name = "ros2-yaml")]
+    Ros2Yaml,
 }
 
 /// Arguments of `kestrel replay`.
@@ -102,8 +130,12 @@ pub struct EvalArgs {
 /// Arguments of `kestrel inspect`.
 #[derive(Debug, Args)]
 pub struct InspectArgs {
-    /// The URDF file (default with --config: its `robot.urdf`).
-    #[arg(value_name = "ROBOT.urdf", required_unless_present = "config")]
+    /// The robot file, URDF or MJCF (told apart by the root element, `<robot>` or `<mujoco>`;
+    /// default with --config: its `robot.urdf` or `robot.mjcf`).
+    #[arg(
+        value_name = "ROBOT.urdf|ROBOT.xml",
+        required_unless_present = "config"
+    )]
     pub urdf: Option<PathBuf>,
     /// A gait config: show what `kestrel gait` derives under it (default: under the default
     /// config).
@@ -112,9 +144,10 @@ pub struct InspectArgs {
     /// Override a key of --config by its dotted path; VALUE is parsed as TOML.
     #[arg(long = "set", value_name = "KEY=VALUE", requires = "config")]
     pub overrides: Vec<Override>,
-    /// Print the report as JSON: {name, links, joints, mass_kg, legs: [{name, joints, foot}],
+    /// Print the report as JSON: {name, links, joints, mass_kg, mesh_hulls,
+    /// meshes_not_loaded, legs: [{name, joints, foot}],
     /// warnings, derived (for a quadruped: {config, servos, default_gait, scales, ...}) or
-    /// derived_error}.
+    /// derived_error, rapier3d: {version, multibody_patch}}.
     #[arg(long)]
     pub json: bool,
     /// Repair invalid values (non-positive masses, non-physical inertias) with a warning

@@ -11,6 +11,7 @@ mod cpu;
 mod model;
 #[cfg(feature = "mpi")]
 mod mpi;
+mod mujoco;
 pub mod quad;
 mod report;
 
@@ -50,6 +51,8 @@ struct Round {
     rollouts_1t: f64,
     rollouts_nt: f64,
     quad_trot: f64,
+    /// MuJoCo's physics steps per second on the same robot and trot, if it is installed.
+    mujoco_trot: Option<f64>,
     quad_stand: f64,
     gait_1t: f64,
     gait_nt: f64,
@@ -76,6 +79,7 @@ struct Fixtures {
     gait: GaitObjective,
     gait_params: Vec<f64>,
     walker: QuadrupedEnv,
+    mujoco: Option<mujoco::MujocoBench>,
     one: LocalEvaluator,
     all: LocalEvaluator,
     seeds: Vec<u64>,
@@ -92,6 +96,9 @@ impl Fixtures {
         };
         let quad_config = QuadrupedConfig::default();
         let gait = quad::aibo_objective(&quad_config)?;
+        let gait_params = default_gait(gait.robot());
+        let mut walker = gait.env();
+        let mujoco = mujoco::MujocoBench::new(&gait, &mut walker, &gait_params);
         Ok(Self {
             threads,
             hover: HoverObjective::new(
@@ -101,8 +108,9 @@ impl Fixtures {
             )?,
             direct: HoverEnv::new(&body, hover_config.clone())?,
             pipeline: HoverEnv::new(&body, pipeline_config)?,
-            gait_params: default_gait(gait.robot()),
-            walker: gait.env(),
+            gait_params,
+            walker,
+            mujoco,
             gait,
             one: LocalEvaluator::new(1)?,
             all: LocalEvaluator::new(threads)?,
@@ -158,6 +166,11 @@ impl Fixtures {
         r.quad_trot = quad::steps_per_s(&mut self.walker, QUAD_EPISODES, |env, seed| {
             quad::trot(gait, env, params, seed)
         });
+        r.mujoco_trot = self
+            .mujoco
+            .as_ref()
+            .map(mujoco::MujocoBench::steps_per_s)
+            .transpose()?;
         let batch = (gait as &dyn Objective, &params[..], &self.gait_seeds[..]);
         (r.gait_1t, r.gait_cpu_1t) = batch_rate(&self.one, batch)?;
         (r.gait_nt, r.gait_cpu_nt) = batch_rate(&self.all, batch)?;

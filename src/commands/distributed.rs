@@ -58,7 +58,7 @@ pub fn run_worker(command: &Command, mpi: &Mpi) -> anyhow::Result<()> {
         },
         Command::Bench(args) => crate::commands::bench::serve(args, mpi),
         // Rank 0 alone runs the commands that have no batches.
-        Command::Inspect(_) | Command::Replay(_) => Ok(()),
+        Command::Inspect(_) | Command::Replay(_) | Command::Export(_) => Ok(()),
     }
 }
 

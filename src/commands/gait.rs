@@ -12,7 +12,7 @@ impl CliTask for GaitTask {
     const PLOT: &'static str = run_dir::GAIT_PLOT;
 
     fn plot(watched: &GaitWatched) -> Result<String, PlotError> {
-        gait_svg(&watched.samples)
+        gait_svg(&watched.samples, watched.commanded.as_ref())
     }
 }
 

@@ -3,6 +3,7 @@
 //! the terminal, `study.svg` and `study.json` in the out directory, and with `--json` the
 //! report on stdout.
 
+pub mod compare;
 pub mod config;
 pub mod report;
 
@@ -72,11 +73,7 @@ pub fn run_with(args: &GradientArgs, evaluators: &impl Evaluators) -> anyhow::Re
     let seconds = started.elapsed().as_secs_f64();
     write_study(&dir, &config, &task, evaluator, &report, seconds)?;
     if args.json {
-        let out = json!({
-            "reference": report.reference,
-            "rows": report.rows,
-            "fits": report.fits,
-        });
+        let out = report::json(&report);
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         print!("{}", report::table(&report));
@@ -113,10 +110,15 @@ fn banner(
     dir: &Path,
 ) -> String {
     let study = &config.gradient;
+    let differentiable = task.objective().as_differentiable().is_some();
+    let reference = if differentiable {
+        format!("analytic (central, eps {}, beside it)", study.reference_eps)
+    } else {
+        format!("central, eps {}", study.reference_eps)
+    };
     format!(
         "kestrel gradient: {} estimators x {} seedings, N {}..{} in {} budgets, {} \
-         repetitions; reference: central, fixed, {} episodes, eps {}; {} rollouts on {} \
-         -> {}",
+         repetitions; reference: {reference}, fixed, {} episodes; {} rollouts{} on {} -> {}",
         study.estimators.len(),
         study.seedings.len(),
         study.min_rollouts,
@@ -124,8 +126,12 @@ fn banner(
         study.budgets,
         study.repetitions,
         study.reference_episodes,
-        study.reference_eps,
-        study.planned_rollouts(task.space().dim()),
+        study.planned_rollouts(task.space().dim(), differentiable),
+        if differentiable {
+            " and the analytic gradients"
+        } else {
+            ""
+        },
         workers(evaluator),
         dir.display()
     )
@@ -158,19 +164,23 @@ fn write_study(
     };
     write(STUDY_SVG, report::svg(report)?.as_bytes())?;
     write("config.toml", toml::to_string(config)?.as_bytes())?;
-    let file = json!({
+    let mut file = json!({
         "task": "gradient",
         "theta": NamedParams { names: task.param_names(), values: task.initial() },
         "threads": evaluator.threads(),
         "ranks": evaluator.ranks(),
         "threads_per_rank": evaluator.threads(),
-        "planned_rollouts": config.gradient.planned_rollouts(task.space().dim()),
+        "planned_rollouts": config
+            .gradient
+            .planned_rollouts(task.space().dim(), task.objective().as_differentiable().is_some()),
         "wall_seconds": seconds,
         "claims": report::claims(report),
-        "reference": report.reference,
-        "rows": report.rows,
-        "fits": report.fits,
     });
+    if let (Some(file), serde_json::Value::Object(body)) =
+        (file.as_object_mut(), report::json(report))
+    {
+        file.extend(body);
+    }
     write(
         STUDY_JSON,
         (serde_json::to_string_pretty(&file)? + "\n").as_bytes(),

@@ -1,12 +1,16 @@
-//! `kestrel inspect ROBOT.urdf`: what the loader made of a URDF, and for a quadruped what
+//! `kestrel inspect ROBOT.urdf|ROBOT.xml`: what the loader made of a URDF or an MJCF, and for
+//! a quadruped what
 //! `kestrel gait` derives from it (servos and PD gains, the initial gait, the search's scales
-//! and bounds), under the default config or `--config` with its `--set`s.
+//! and bounds), under the default config or `--config` with its `--set`s; and which rapier3d
+//! the binary simulates with.
 
 use kestrel_config::ConfigKind;
 use kestrel_config::file::{ConfigSource, load, peek_kind};
 use kestrel_policies::GAIT_PARAM_NAMES;
-use kestrel_sim::urdf::{self, LoadOptions, RobotReport};
-use kestrel_tasks::gait::{GaitConfig, GaitTask};
+use kestrel_sim::rapier_build::RapierBuild;
+use kestrel_sim::robot_file::{RobotFile, RobotFormat};
+use kestrel_sim::urdf::{LoadOptions, RobotReport};
+use kestrel_tasks::gait::{GaitConfig, GaitRobotSection, GaitTask};
 use kestrel_tasks::{Task, TaskError};
 use serde::Serialize;
 
@@ -54,6 +58,8 @@ struct Report {
     /// Why there is no `derived` for a quadruped: what `kestrel gait` says of it.
     #[serde(skip_serializing_if = "Option::is_none")]
     derived_error: Option<String>,
+    /// The rapier3d this binary simulates with: kestrel's patched one or crates.io's.
+    rapier3d: RapierBuild,
 }
 
 fn named(values: impl IntoIterator<Item = f64>) -> serde_json::Map<String, serde_json::Value> {
@@ -103,7 +109,7 @@ fn derive(task: &GaitTask, config: String) -> Derived {
     }
 }
 
-/// The gait config to derive under (its `robot.urdf` the URDF to inspect), and its source
+/// The gait config to derive under (its `[robot]` the file to inspect), and its source
 /// where it was given.
 fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigSource>)> {
     let Some(path) = &args.config else {
@@ -111,7 +117,9 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigS
             .urdf
             .clone()
             .expect("clap requires ROBOT.urdf without --config");
-        return Ok((GaitConfig::for_robot(urdf), None));
+        let mut config = GaitConfig::for_robot(&urdf);
+        config.robot = robot_section(urdf);
+        return Ok((config, None));
     };
     let kind = peek_kind(path)?;
     if kind != ConfigKind::Gait {
@@ -124,14 +132,23 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigS
     }
     let (mut config, source) = load::<GaitConfig>(path, &args.overrides)?;
     match &args.urdf {
-        Some(urdf) => config.robot.urdf = urdf.clone(),
+        Some(path) => config.robot = robot_section(path.clone()),
         None => check_input_files(&config, &source)?,
     }
     Ok((config, Some(source)))
 }
 
+/// The `[robot]` naming the file at `path` in its format.
+fn robot_section(path: std::path::PathBuf) -> GaitRobotSection {
+    let file = RobotFile::detect(path);
+    match file.format {
+        RobotFormat::Urdf => GaitRobotSection::urdf(file.path),
+        RobotFormat::Mjcf => GaitRobotSection::mjcf(file.path),
+    }
+}
+
 /// The gait task under a given config. A robot it cannot walk is reported as the file it is:
-/// when it was given on the command line, the config's `robot.urdf` key is not to blame.
+/// when it was given on the command line, the config's `[robot]` key is not to blame.
 fn task_under(
     config: GaitConfig,
     source: &ConfigSource,
@@ -155,9 +172,13 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
     let options = LoadOptions {
         repair: args.repair || (given && config.env.repair),
         recompute_inertia: args.recompute_inertia || (given && config.env.recompute_inertia),
+        package_paths: config.robot.package_paths.clone(),
     };
-    let model =
-        urdf::load(&config.robot.urdf, &options).map_err(|e| InputError::new(e.to_string()))?;
+    let model = config
+        .robot
+        .file()
+        .load(&options)
+        .map_err(|e| InputError::new(e.to_string()))?;
     let robot = RobotReport::from_model(&model);
     // What `kestrel gait` would make of it: under a given config its refusal is an error;
     // under the default one it is reported beside the loader's findings.
@@ -165,6 +186,7 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
         robot,
         derived: None,
         derived_error: None,
+        rapier3d: RapierBuild::linked(),
     };
     match (&source, report.robot.legs.len()) {
         (Some(source), _) => {
@@ -194,6 +216,10 @@ fn print_report(report: &Report) {
     println!("links   {}", r.links);
     println!("joints  {}", r.joints);
     println!("mass    {:.3} kg", r.mass_kg);
+    println!(
+        "meshes  {} convex hulls loaded, {} meshes not loaded",
+        r.mesh_hulls, r.meshes_not_loaded
+    );
     println!("legs    {}", r.legs.len());
     for leg in &r.legs {
         println!(
@@ -212,6 +238,7 @@ fn print_report(report: &Report) {
     for w in &r.warnings {
         println!("warning: {w}");
     }
+    println!("physics {}", report.rapier3d);
 }
 
 fn print_derived(d: &Derived) {

@@ -5,6 +5,7 @@ pub mod bench;
 #[cfg(feature = "mpi")]
 pub mod distributed;
 pub mod eval;
+pub mod export;
 pub mod gait;
 pub mod gradient;
 pub mod hover;
@@ -39,6 +40,11 @@ pub fn run_local(command: &Command) -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(args),
         Command::Replay(args) => replay::run(&args.run_dir, args.out.as_deref())
             .map(|page| println!("{}", page.display())),
+        Command::Export(args) => export::run(args).map(|files| {
+            for file in files {
+                println!("{}", file.display());
+            }
+        }),
     }
 }
 

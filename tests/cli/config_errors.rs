@@ -416,3 +416,33 @@ fn analytic_is_refused_where_the_return_has_no_exact_gradient() {
     }
     assert!(!out.exists(), "bad input left a run directory");
 }
+
+#[test]
+fn a_velocity_command_is_refused_without_its_kind_or_with_two_speeds() {
+    // The commanded-velocity keys name the key and what is wrong, from the file or --set.
+    let aibo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/aibo.urdf");
+    let aibo = toml::Value::String(aibo.to_str().unwrap().to_owned());
+    let gait = format!("task = \"gait\"\n[robot]\nurdf = {aibo}\n");
+    let message = refused_by(
+        "gait",
+        "speed-without-kind",
+        &format!("{gait}[objective]\nspeed_m_s = 0.3\n"),
+        &[],
+        &["objective.speed_m_s", "kind = \"velocity\""],
+    );
+    assert!(message.contains("c.toml:5:"), "{message}");
+    refused_by(
+        "gait",
+        "two-speeds",
+        &format!("{gait}[objective]\nkind = \"velocity\"\nspeed_m_s = 0.3\n"),
+        &["--set", "objective.froude=0.25"],
+        &["objective.froude", "--set", "not both"],
+    );
+    refused_by(
+        "gait",
+        "unknown-kind",
+        &format!("{gait}[objective]\nkind = \"walk\"\n"),
+        &[],
+        &["objective.kind", "max-speed", "velocity"],
+    );
+}

@@ -294,3 +294,56 @@ fn a_robot_gait_cannot_walk_has_no_derived_section_or_says_why() {
         "{why}"
     );
 }
+
+#[test]
+fn the_workspace_binary_says_it_simulates_with_the_patched_rapier() {
+    // The workspace applies vendor/rapier3d through [patch.crates-io]: the report reads the
+    // linked rapier3d's own version, so it says "patched" only where the patch is linked.
+    let aibo = own("assets/aibo.urdf");
+    let (o, json) = inspect_json(&aibo);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rapier = &json.unwrap()["rapier3d"];
+    assert_eq!(rapier["multibody_patch"].as_bool(), Some(true), "{rapier}");
+    assert_eq!(
+        rapier["version"].as_str(),
+        Some("0.36.1+kestrel-multibody-patch"),
+        "{rapier}"
+    );
+    let o = kestrel(&["inspect", aibo.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.lines()
+            .any(|l| l == "physics rapier3d 0.36.1 with kestrel's multibody patch"),
+        "{text}"
+    );
+}
+
+#[test]
+fn reads_mjcf_files_with_the_same_report() {
+    // A file of kestrel's own in the MJCF idioms, and the Menagerie's Go1 and A1 where the
+    // test data is there: four legs, the file's mass (MuJoCo's: 12.743 and 12.453 kg).
+    let mut files = vec![(own("crates/sim/tests/fixtures/mjcf_idioms.xml"), 9.0)];
+    for (name, mass) in [
+        ("mjcf-corpus/go1.xml", 12.743),
+        ("mjcf-corpus/a1.xml", 12.453),
+    ] {
+        if let Some(path) = kestrel_test_data::file(name) {
+            files.push((path, mass));
+        }
+    }
+    for (file, mass) in files {
+        let (o, json) = inspect_json(&file);
+        assert!(o.status.success(), "{}: {}", file.display(), stderr(&o));
+        let report = json.unwrap();
+        assert_eq!(report["legs"].as_array().unwrap().len(), 4, "{report}");
+        let kg = report["mass_kg"].as_f64().unwrap();
+        assert!(
+            (kg - mass).abs() < 0.01 * mass,
+            "{}: {kg} kg",
+            file.display()
+        );
+        // What the gait derives: the file's position actuators are the servos.
+        let servo = &report["derived"]["servos"][0];
+        assert!(servo["kp"].as_f64().unwrap() >= 60.0, "{servo}");
+    }
+}

@@ -7,6 +7,7 @@
 mod common;
 mod config_errors;
 mod determinism;
+mod export;
 mod gait;
 mod gait_determinism;
 mod gradient;

@@ -396,6 +396,87 @@ fn the_gradient_study_and_eval_are_distributed_and_identical() {
     );
 }
 
+/// A `--json` study report without its timings (the analytic gradient's measured cost).
+fn without_timings(stdout: &[u8]) -> serde_json::Value {
+    let mut report: serde_json::Value = serde_json::from_slice(stdout).expect("JSON");
+    let cost = report["analytic_cost"]
+        .as_object_mut()
+        .expect("analytic rows");
+    for timed in [
+        "measured_rollout_equivalents",
+        "rounds",
+        "rollout_seconds",
+        "gradient_seconds",
+    ] {
+        cost.remove(timed).expect("a measured figure");
+    }
+    report
+}
+
+#[test]
+fn analytic_gradients_under_mpirun_are_identical_at_1_and_2_ranks() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mpi-analytic");
+    // The analytic search: params.toml byte-identical for one process and 1 or 2 ranks.
+    let search = |out: &Path| {
+        let mut args: Vec<String> = ["hover", "--config", "configs/hover-analytic.toml"]
+            .map(String::from)
+            .to_vec();
+        for s in ["search.iterations=3", "env.episode_steps=100"] {
+            args.extend(["--set".to_owned(), s.to_owned()]);
+        }
+        args.extend(["--threads", "1", "--quiet", "--out"].map(String::from));
+        args.push(out.to_str().unwrap().to_owned());
+        args
+    };
+    let one = dir.join("one");
+    succeeded(
+        kestrel_command().args(search(&one)).output().unwrap(),
+        "one",
+    );
+    for ranks in 1..=2 {
+        let out = dir.join(format!("ranks-{ranks}"));
+        succeeded(mpirun(ranks).args(search(&out)).output().unwrap(), "mpirun");
+        assert!(params(&out) == params(&one), "{ranks} ranks differ");
+        assert_eq!(summary(&out)["ranks"].as_u64(), Some(ranks as u64));
+    }
+    // The study's analytic reference and rows, the same for 1 and 2 ranks (the cost fixed,
+    // so that the rows do not follow the machine's load).
+    let study = |out: &Path| {
+        let mut args: Vec<String> = ["gradient", "--config", "configs/gradient.toml"]
+            .map(String::from)
+            .to_vec();
+        for s in [
+            "env.episode_steps=50",
+            r#"gradient.estimators=["analytic"]"#,
+            r#"gradient.seedings=["fixed"]"#,
+            "gradient.min_rollouts=24",
+            "gradient.max_rollouts=96",
+            "gradient.budgets=2",
+            "gradient.repetitions=2",
+            "gradient.reference_episodes=9",
+            "gradient.analytic_cost=6.5",
+        ] {
+            args.extend(["--set".to_owned(), s.to_owned()]);
+        }
+        args.extend(["--threads", "1", "--json", "--quiet", "--out"].map(String::from));
+        args.push(out.to_str().unwrap().to_owned());
+        args
+    };
+    let alone = succeeded(
+        mpirun(1).args(study(&dir.join("s1"))).output().unwrap(),
+        "1 rank",
+    );
+    let two = succeeded(
+        mpirun(2).args(study(&dir.join("s2"))).output().unwrap(),
+        "2 ranks",
+    );
+    let (alone, two) = (without_timings(&alone.stdout), without_timings(&two.stdout));
+    assert_eq!(alone["reference"]["estimator"], "analytic");
+    assert_eq!(alone["rows"].as_array().unwrap().len(), 2);
+    assert_eq!(alone, two);
+}
+
 #[test]
 fn bench_under_mpirun_adds_the_mpi_object() {
     let o = mpirun(2)

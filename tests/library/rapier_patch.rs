@@ -210,6 +210,8 @@ fn hanging<J: Into<GenericJoint>>(joint: J, parent_y: f32, child_y: f32) -> Gene
 /// revolute that is kinematic if `kinematic` (then without motors or limits anywhere, which
 /// rapier cannot solve beside a kinematic dof), then a motorised revolute. The first branch's
 /// dofs carry friction, damping and armature, and a coupling ties two branches. 240 steps.
+// Test code is exempt from the 80-line rule: one tree, built branch by branch.
+#[allow(clippy::too_many_lines)]
 fn branching_tree_digest(kinematic: bool) -> u64 {
     let constrained = !kinematic;
     let plain = |joint: GenericJoint| {

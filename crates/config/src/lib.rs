@@ -24,3 +24,8 @@ pub mod file;
 
 pub use error::{ConfigError, KeyError};
 pub use file::{ConfigFile, ConfigKind, ConfigSource, Override};
+
+// The README's examples run as doctests, so that what crates.io shows compiles.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -6,8 +6,8 @@ use std::thread::ThreadId;
 use std::time::Instant;
 
 use kestrel_optim::{
-    Evaluator, EvaluatorError, ExploreJob, ExploredRollout, ExploringObjective, Job,
-    LocalEvaluator, Objective, Rollout,
+    Differentiable, Evaluator, EvaluatorError, ExploreJob, ExploredRollout, ExploringObjective,
+    Job, LocalEvaluator, Objective, Rollout,
 };
 
 use crate::comm;
@@ -188,6 +188,44 @@ impl Evaluator for MpiEvaluator {
                 out.push(r.rollout());
             }
             whole_block(&r, i + 1)?;
+        }
+        self.finish(times, out.iter().map(|r| r.steps).collect());
+        Ok(out)
+    }
+
+    fn gradients(
+        &self,
+        objective: &dyn Differentiable,
+        params: &[f64],
+        seeds: &[u64],
+        gradients: &mut Vec<f64>,
+    ) -> Result<Vec<Rollout>, EvaluatorError> {
+        let request = Request::Gradients {
+            objective: self.index_of(objective),
+            params: params.to_vec(),
+            seeds: seeds.to_vec(),
+        };
+        // Rank 0's block into the head of `gradients`; the other blocks are appended after
+        // it in rank order, which is seed order.
+        let mut out = Ok(Vec::with_capacity(seeds.len()));
+        let (bodies, times) = self.exchange(request, seeds.len(), |own| {
+            out = self
+                .local
+                .gradients(objective, params, &seeds[own], gradients);
+        });
+        let mut out = out?;
+        for (i, body) in bodies.iter().enumerate() {
+            let mut r = Reader::new(body);
+            for _ in block(seeds.len(), i + 1, self.ranks) {
+                out.push(r.gradient_into(gradients));
+            }
+            whole_block(&r, i + 1)?;
+        }
+        if gradients.len() != seeds.len() * objective.dim() {
+            return Err(EvaluatorError::new(
+                "MPI ranks",
+                "sent gradients of another length than the objective's parameters",
+            ));
         }
         self.finish(times, out.iter().map(|r| r.steps).collect());
         Ok(out)

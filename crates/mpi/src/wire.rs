@@ -46,6 +46,12 @@ impl Writer {
         }
     }
 
+    /// One scenario's rollout and return gradient.
+    pub fn gradient(&mut self, r: &Rollout, gradient: &[f64]) {
+        self.rollout(r);
+        self.f64s(gradient);
+    }
+
     /// One exploring rollout's rewards and scores.
     pub fn explored(&mut self, r: &ExploredRollout) {
         self.u64(status_code(r.status));
@@ -138,6 +144,13 @@ impl<'a> Reader<'a> {
         Rollout::new(episode_return, status, steps).with_metrics(metrics)
     }
 
+    /// One scenario's rollout, its return gradient appended to `gradients`.
+    pub fn gradient_into(&mut self, gradients: &mut Vec<f64>) -> Rollout {
+        let r = self.rollout();
+        self.f64s_into(gradients);
+        r
+    }
+
     /// One exploring rollout, into `out` (its buffers reused).
     pub fn explored_into(&mut self, out: &mut ExploredRollout) {
         let status = status_of(self.u64());
@@ -182,6 +195,15 @@ pub enum Request {
         points: Vec<f64>,
         /// The jobs, in job order.
         jobs: Vec<Job>,
+    },
+    /// A batch of exact gradients of objective `objective` at `params`, one per seed.
+    Gradients {
+        /// Index in the objectives every rank agrees on.
+        objective: usize,
+        /// The parameters differentiated at.
+        params: Vec<f64>,
+        /// The scenario seeds, in seed order.
+        seeds: Vec<u64>,
     },
     /// A batch of exploring rollouts of objective `objective` at `params`.
     Explore {
@@ -236,6 +258,19 @@ impl Request {
                     w.u64(job.exploration_seed);
                 }
             }
+            Request::Gradients {
+                objective,
+                params,
+                seeds,
+            } => {
+                w.u64(4);
+                w.u64(*objective as u64);
+                w.f64s(params);
+                w.u64(seeds.len() as u64);
+                for &seed in seeds {
+                    w.u64(seed);
+                }
+            }
         }
         w.0
     }
@@ -278,6 +313,17 @@ impl Request {
                     params,
                     jobs,
                     sigma,
+                }
+            }
+            4 => {
+                let objective = r.usize();
+                let params = r.f64s();
+                let n = r.usize();
+                let seeds = (0..n).map(|_| r.u64()).collect();
+                Request::Gradients {
+                    objective,
+                    params,
+                    seeds,
                 }
             }
             other => panic!("kestrel-mpi: unknown request {other}"),
@@ -342,6 +388,11 @@ mod tests {
                 }],
                 sigma: 0.1,
             },
+            Request::Gradients {
+                objective: 1,
+                params: vec![0.5, -1e-300],
+                seeds: vec![0, u64::MAX, 9],
+            },
         ];
         for request in requests {
             assert_eq!(Request::decode(&request.encode()), request);
@@ -373,6 +424,36 @@ mod tests {
             );
         }
         assert!(r.is_empty());
+    }
+
+    #[test]
+    fn gradients_round_trip_to_the_bit() {
+        let sent = [
+            (Rollout::completed(-2.5, 600), vec![0.1 + 0.2, -0.0, 1e-310]),
+            (
+                Rollout::new(-9.0, RolloutStatus::Terminated, 3),
+                vec![f64::MAX, 7.0, -1.5],
+            ),
+        ];
+        let mut w = Writer::default();
+        for (r, g) in &sent {
+            w.gradient(r, g);
+        }
+        let mut r = Reader::new(&w.0);
+        let mut gradients = vec![42.0];
+        for (want, _) in &sent {
+            assert_eq!(r.gradient_into(&mut gradients), *want);
+        }
+        assert!(r.is_empty());
+        let want: Vec<u64> = [42.0]
+            .iter()
+            .chain(sent.iter().flat_map(|(_, g)| g))
+            .map(|v: &f64| v.to_bits())
+            .collect();
+        assert_eq!(
+            gradients.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            want
+        );
     }
 
     #[test]

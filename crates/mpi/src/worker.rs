@@ -24,6 +24,7 @@ pub fn serve(objectives: &[&dyn Objective], local: &LocalEvaluator) -> Served {
         (world.rank() as usize, world.size() as usize)
     };
     let mut explored: Vec<ExploredRollout> = Vec::new();
+    let mut gradients: Vec<f64> = Vec::new();
     loop {
         let request = Request::decode(&comm::receive_broadcast());
         let started = Instant::now();
@@ -64,6 +65,23 @@ pub fn serve(objectives: &[&dyn Objective], local: &LocalEvaluator) -> Served {
                     .unwrap_or_else(|e| panic!("kestrel-mpi: {e}"));
                 for r in &explored {
                     reply.explored(r);
+                }
+            }
+            Request::Gradients {
+                objective,
+                params,
+                seeds,
+            } => {
+                let objective = objective_at(objectives, objective)
+                    .as_differentiable()
+                    .expect("kestrel-mpi: rank 0 differentiates an objective without a gradient");
+                let mine = &seeds[block(seeds.len(), rank, ranks)];
+                let rollouts = local
+                    .gradients(objective, &params, mine, &mut gradients)
+                    .unwrap_or_else(|e| panic!("kestrel-mpi: {e}"));
+                let dim = objective.dim();
+                for (r, g) in rollouts.iter().zip(gradients.chunks(dim)) {
+                    reply.gradient(r, g);
                 }
             }
         }

@@ -203,10 +203,8 @@ impl SearchConfig {
         check::positive("adam_epsilon", self.adam_epsilon)?;
         unit_interval("adam_beta1", self.adam_beta1)?;
         unit_interval("adam_beta2", self.adam_beta2)?;
-        if let Some(p) = self.perturbations {
-            if p == 0 {
-                return Err(KeyError::new("perturbations", "must be at least 1"));
-            }
+        if self.perturbations == Some(0) {
+            return Err(KeyError::new("perturbations", "must be at least 1"));
         }
         if self.selection_episodes == Some(0) {
             return Err(KeyError::new("selection_episodes", "must be at least 1"));

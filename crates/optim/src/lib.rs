@@ -101,3 +101,8 @@ pub mod prelude {
         SeedStreams, Seeding, StepRule,
     };
 }
+
+// The README's examples run as doctests, so that what crates.io shows compiles.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -41,7 +41,7 @@ pub struct Rollout {
 
 impl Rollout {
     /// Slots in [`Rollout::metrics`].
-    pub const METRICS: usize = 8;
+    pub const METRICS: usize = 12;
 
     /// A rollout that ended as `status`, with no measurements.
     pub fn new(episode_return: f64, status: RolloutStatus, steps: u64) -> Self {

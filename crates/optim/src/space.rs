@@ -3,7 +3,7 @@
 use crate::OptimError;
 use serde::{Deserialize, Serialize};
 
-/// Per-parameter scales and bounds supplied by the task.
+/// Per-parameter scales and bounds supplied by the task, and the parameters it holds fixed.
 ///
 /// Perturbation sizes (`eps`, `sigma` of `lr-parameter`) and step sizes act in units of the
 /// scale: parameter `j` is perturbed by `eps * scale[j]`. Tasks whose parameters span orders
@@ -78,6 +78,37 @@ impl ParamSpace {
         self.lower = lower;
         self.upper = upper;
         Ok(self)
+    }
+
+    /// Hold parameter `j` at `value` (within its bounds): it is never perturbed and never
+    /// stepped, and the estimators spend no rollouts on it. For a parameter that has no
+    /// effect on the task at hand (a two-joint leg's lateral locus offset), so that the search
+    /// does not estimate a gradient of noise for it.
+    pub fn with_fixed(mut self, j: usize, value: f64) -> Result<Self, OptimError> {
+        if j >= self.dim() {
+            return Err(OptimError::Dimension {
+                what: "the fixed parameter's index".into(),
+                got: j,
+                dim: self.dim(),
+            });
+        }
+        if !value.is_finite() || value < self.lower[j] || value > self.upper[j] {
+            return Err(OptimError::invalid(
+                format!("fixed[{j}]"),
+                format!(
+                    "must be finite and within [{}, {}] (got {value})",
+                    self.lower[j], self.upper[j]
+                ),
+            ));
+        }
+        self.lower[j] = value;
+        self.upper[j] = value;
+        Ok(self)
+    }
+
+    /// Whether parameter `j` is held fixed ([`with_fixed`](Self::with_fixed)).
+    pub fn is_fixed(&self, j: usize) -> bool {
+        self.lower[j] == self.upper[j]
     }
 
     /// Parameter count.

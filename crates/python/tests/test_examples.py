@@ -41,3 +41,11 @@ def test_the_benchmark_reports_both_rates_and_their_ratio():
     report = json.loads(run("bench_quadruped.py", "--steps", "100", "--rounds", "1"))
     assert report["rust_steps_per_s"] > 0 and report["python_steps_per_s"] > 0
     assert 0 < report["ratio"] < 2
+
+
+def test_the_render_benchmark_reports_frame_and_step_rates():
+    report = json.loads(run("bench_render.py", "--steps", "40", "--frames", "3", "--rounds", "1", "--size", "64"))
+    for figures in report.values():
+        assert figures["render_fps"] > 0 and figures["steps_per_s_no_render_mode"] > 0
+        assert figures["steps_per_s_rendering_every_step"] > 0
+        assert 0 < figures["not_rendering_ratio"] < 3

@@ -197,3 +197,8 @@ fn non_finite(
         record.iteration
     )))
 }
+
+// The README's examples run as doctests, so that what crates.io shows compiles.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

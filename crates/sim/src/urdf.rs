@@ -23,6 +23,7 @@ mod error;
 mod inertia;
 mod legs;
 mod model;
+mod packages;
 mod report;
 mod scan;
 
@@ -32,15 +33,15 @@ pub use error::UrdfError;
 pub use legs::{
     BodyFrame, ForwardAxis, Leg, LegChain, LegPosition, Legs, NotAQuadruped, find_legs,
 };
-pub use model::{Geometry, Inertial, Joint, JointKind, Link, RobotModel, Shape};
+pub use model::{Geometry, Inertial, Joint, JointKind, Link, PositionGains, RobotModel, Shape};
 pub use report::{LegReport, RobotReport, inspect, inspect_str};
 
 pub(crate) use inertia::{from_shapes as inertial_from_shapes, shared_shape};
 #[allow(unused_imports)]
 pub(crate) use legs::rigid_groups;
 
-/// How forgiving the loader is.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+/// How forgiving the loader is, and where it looks for mesh files.
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LoadOptions {
     /// Repair what can be repaired instead of refusing it, with a warning each: non-positive
@@ -51,16 +52,25 @@ pub struct LoadOptions {
     /// Replace implausible inertias (radius of gyration far beyond the link's size) by ones
     /// computed from the collision geometry at the URDF's mass.
     pub recompute_inertia: bool,
+    /// Directories searched first for the packages `package://NAME/...` mesh files are in,
+    /// before `ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH` and the directories above the URDF
+    /// (each searched as ROS tools do: the directory, its subdirectory `NAME`, or a package
+    /// below it whose `package.xml` names `NAME`).
+    pub package_paths: Vec<std::path::PathBuf>,
+}
+
+/// A robot file's text (URDF or MJCF), or the I/O error naming the file.
+pub(crate) fn read_robot_file(path: &Path) -> Result<String, UrdfError> {
+    std::fs::read_to_string(path).map_err(|source| UrdfError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Load and validate a URDF file.
 pub fn load(path: impl AsRef<Path>, options: &LoadOptions) -> Result<RobotModel, UrdfError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| UrdfError::Io {
-        file: path.to_path_buf(),
-        source,
-    })?;
-    load_str(path, &text, options)
+    load_str(path, &read_robot_file(path)?, options)
 }
 
 /// Load and validate URDF text; `file` is used in messages only.
@@ -91,5 +101,18 @@ pub fn load_str(
     };
     let mut model = convert::convert(file, &robot, options)?;
     model.warnings.splice(0..0, skipped);
+    Ok(model)
+}
+
+/// The URDF loader's checks and repairs on a robot another format was translated into
+/// (MJCF): `warnings` are the translation's, put first.
+pub(crate) fn load_translated(
+    file: &Path,
+    robot: &rapier3d_urdf::urdf_rs::Robot,
+    options: &LoadOptions,
+    warnings: Vec<String>,
+) -> Result<RobotModel, UrdfError> {
+    let mut model = convert::convert(file, robot, options)?;
+    model.warnings.splice(0..0, warnings);
     Ok(model)
 }

@@ -10,6 +10,14 @@
 //! - [`HoverTask`]: the lecture's 12-parameter controller flying the rapier helicopter.
 //! - [`GaitTask`]: Kohl & Stone's 12-parameter trot on a URDF quadruped.
 //!
+//! A task's objective may have capabilities beyond [`Objective`](kestrel_optim::Objective),
+//! discovered at run time on the `&dyn Objective` that [`Task::objective`] returns:
+//! `as_exploring()` gives an [`ExploringObjective`](kestrel_optim::ExploringObjective)
+//! (per-step scores, for `lr-action`; the hover), `as_differentiable()` a
+//! [`Differentiable`](kestrel_optim::Differentiable) one (each scenario's exact return
+//! gradient, for `analytic` and your own gradient-based optimiser; the hover on the direct
+//! integrator, not the gait). See [`HoverTask`] for an example.
+//!
 //! The command line drives both through the one [`Task`] trait; so can your code:
 //!
 //! ```
@@ -51,3 +59,8 @@ pub use gait::{GaitConfig, GaitTask};
 pub use hover::{HoverConfig, HoverTask};
 pub use params::{EvalSection, NamedParams, check_initial};
 pub use task::{EpisodeLength, Evaluation, ScoreReport, Task, Watched};
+
+// The README's examples run as doctests, so that what crates.io shows compiles.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

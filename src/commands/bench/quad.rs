@@ -112,7 +112,7 @@ pub fn seconds_to_target_of(
             search_config.episodes,
         );
         let current = evaluator.evaluate(task.objective(), &theta, plan.seeds_for(0))?;
-        let speed = GaitScore::of(&current, 1.0, 1.0);
+        let speed = GaitScore::of(&current, &task.robot_size(&theta), None);
         if speed.falls == 0 && speed.speed_m_s >= TARGET_SPEED_M_S {
             return Ok(Some((seconds, iteration)));
         }

@@ -16,6 +16,9 @@ struct Series {
     rn: Vec<f64>,
     efficiency: Vec<f64>,
     quad_trot: Vec<f64>,
+    /// MuJoCo's trot, and kestrel's over MuJoCo's in each round; empty without MuJoCo.
+    mujoco_trot: Vec<f64>,
+    quad_over_mujoco: Vec<f64>,
     quad_stand: Vec<f64>,
     g1: Vec<f64>,
     gn: Vec<f64>,
@@ -54,6 +57,11 @@ impl Series {
                 .map(|r| r.rollouts_nt / (n * r.rollouts_1t))
                 .collect(),
             quad_trot: pick(|r| r.quad_trot),
+            mujoco_trot: rounds.iter().filter_map(|r| r.mujoco_trot).collect(),
+            quad_over_mujoco: rounds
+                .iter()
+                .filter_map(|r| r.mujoco_trot.map(|m| r.quad_trot / m))
+                .collect(),
             quad_stand: pick(|r| r.quad_stand),
             g1: pick(|r| r.gait_1t),
             gn: pick(|r| r.gait_nt),
@@ -77,6 +85,10 @@ impl Series {
             "hover_analytic_gradient_cost": median(&self.analytic_cost),
             "parallel_efficiency": median(&self.efficiency),
             "quad_steps_per_s": median(&self.quad_trot),
+            "mujoco_quad_steps_per_s": (!self.mujoco_trot.is_empty())
+                .then(|| median(&self.mujoco_trot)),
+            "quad_steps_per_s_over_mujoco": (!self.quad_over_mujoco.is_empty())
+                .then(|| median(&self.quad_over_mujoco)),
             "quad_standing_steps_per_s": median(&self.quad_stand),
             "gait_rollouts_per_s_1t": median(&self.g1),
             "gait_rollouts_per_s_nt": median(&self.gn),
@@ -99,6 +111,8 @@ impl Series {
             "hover_analytic_gradient_cost": self.analytic_cost,
             "parallel_efficiency": self.efficiency,
             "quad_steps_per_s": self.quad_trot,
+            "mujoco_quad_steps_per_s": self.mujoco_trot,
+            "quad_steps_per_s_over_mujoco": self.quad_over_mujoco,
             "quad_standing_steps_per_s": self.quad_stand,
             "gait_rollouts_per_s_1t": self.g1,
             "gait_rollouts_per_s_nt": self.gn,
@@ -111,7 +125,13 @@ impl Series {
     }
 }
 
-const NOTES: [&str; 6] = [
+const NOTES: [&str; 7] = [
+    "mujoco_quad_steps_per_s: MuJoCo (Python's mujoco package: KESTREL_PYTHON, else python3; \
+     null when it is not installed) stepping the same URDF through the joint targets kestrel's \
+     default gait sent in one trotting episode (free base, flat floor, kestrel's time step, \
+     damping, armature, contact shapes and friction; position actuators with kestrel's gains \
+     and effort), one mj_step call per control step, the median of 5 episodes per round; \
+     quad_steps_per_s_over_mujoco: the median of each round's own ratio",
     "gait_seconds_to_0_43: wall seconds of search of configs/gait.toml (built in) on the \
      bundled Aibo, on all threads, until the current gait's mean forward speed on the \
      iteration's scenarios first reaches 0.43 m/s without a fall, that iteration included \
@@ -151,6 +171,7 @@ fn settings(f: &Fixtures, rounds: u16) -> Value {
         "quad_control_substeps": quad.control_substeps,
         "quad_episode_s": round6(quad.episode_s),
         "quad_episodes_per_round": QUAD_EPISODES,
+        "mujoco": f.mujoco.as_ref().map(super::mujoco::MujocoBench::describe),
         "gait_batch_rollouts": GAIT_BATCH_ROLLOUTS,
         "time_to_gait_config": "configs/gait.toml",
         "time_to_gait_target_m_s": super::quad::TARGET_SPEED_M_S,
@@ -251,6 +272,14 @@ pub(super) fn print_table(out: &Value, threads: usize) {
             s["quad_solver_iterations"],
             s["quad_pgs_iterations"]
         ),
+        match out["mujoco_quad_steps_per_s"].as_f64() {
+            Some(mujoco) => format!(
+                "  MuJoCo, the same trot      {mujoco:>12.0} steps/s   (kestrel/MuJoCo {:.3}; MuJoCo {})",
+                f("quad_steps_per_s_over_mujoco"),
+                s["mujoco"]["version"]
+            ),
+            None => "  MuJoCo, the same trot      (Python's mujoco package not found)".into(),
+        },
         format!(
             "  quadruped, standing        {:>12.0} steps/s",
             f("quad_standing_steps_per_s")

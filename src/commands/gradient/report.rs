@@ -3,10 +3,100 @@
 
 use std::fmt::Write;
 
-use kestrel_optim::study::{StudyReport, StudyRow};
+use kestrel_optim::study::{Reference, StudyReport, StudyRow};
 use kestrel_optim::{Method, Seeding};
+use serde_json::json;
 
+use super::compare::{self, equal_budget};
 use crate::plots::PlotError;
+
+/// The report as JSON: what `--json` prints and study.json holds after its header.
+pub fn json(report: &StudyReport) -> serde_json::Value {
+    json!({
+        "reference": report.reference,
+        "rows": report.rows,
+        "fits": report.fits,
+        "finite_difference_reference": report.finite_difference_reference,
+        "reference_agreement": report.reference_agreement,
+        "analytic_cost": report.analytic_cost,
+        "analytic_vs_central": equal_budget(report),
+        "skipped": report.skipped,
+    })
+}
+
+/// How a reference is described in the table.
+fn describe(r: &Reference) -> String {
+    let what = match r.estimator {
+        Method::Analytic => "analytic gradient".to_owned(),
+        method => format!("{method} differences, eps {} (scale units)", r.eps),
+    };
+    let ref_norm = r.scaled_gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
+    format!(
+        "{what}, {} seeding, {} held-out episodes, {} rollouts; |g| {:.4e}, error floor {:.3e} \
+         (scale units)",
+        r.seeding, r.episodes, r.rollouts, ref_norm, r.error_floor
+    )
+}
+
+/// The lines about the references and the analytic gradient's cost, where there are any.
+fn analytic_lines(report: &StudyReport, s: &mut String) {
+    if let (Some(fd), Some(a)) = (
+        &report.finite_difference_reference,
+        &report.reference_agreement,
+    ) {
+        let _ = writeln!(
+            s,
+            "finite-difference reference: {}\n  its distance from the analytic one: cosine \
+             {:.6}, relative error {:.3e}, |difference| {:.3e}, largest coordinate relative \
+             error {:.3e}",
+            describe(fd),
+            a.cosine,
+            a.relative_error,
+            a.difference,
+            a.max_coordinate_relative_error
+        );
+    }
+    if let Some(c) = &report.analytic_cost {
+        let _ = writeln!(
+            s,
+            "analytic gradient cost: {:.2} rollouts each (measured {:.2}: median of {} rounds \
+             of {} scenarios on one thread; rollout {:.3} ms, gradient {:.3} ms)",
+            c.rollout_equivalents,
+            c.measured_rollout_equivalents,
+            c.rounds.len(),
+            c.scenarios,
+            c.rollout_seconds * 1e3,
+            c.gradient_seconds * 1e3
+        );
+    }
+    for skip in &report.skipped {
+        let _ = writeln!(s, "skipped {}: {}", skip.estimator, skip.reason);
+    }
+    let rows = equal_budget(report);
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\nanalytic vs central at equal budget (RMSE in scale units)\n{:<11} {:>6} {:>9} {:>11} \
+         {:>6} {:>8} {:>11} {:>9}",
+        "seeding", "N", "gradients", "analytic", "N", "episodes", "central", "central/an"
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{:<11} {:>6} {:>9} {:>11.4e} {:>6} {:>8} {:>11.4e} {:>9.1}",
+            r.seeding.name(),
+            r.analytic_n,
+            r.analytic_gradients,
+            r.analytic_rmse,
+            r.central_n,
+            r.central_episodes,
+            r.central_rmse,
+            r.central_over_analytic
+        );
+    }
+}
 
 /// The rows of `(method, seeding)`, in budget order.
 fn series(report: &StudyReport, method: Method, seeding: Seeding) -> Vec<&StudyRow> {
@@ -42,12 +132,8 @@ pub fn table(report: &StudyReport) -> String {
     let r = &report.reference;
     let ref_norm = r.scaled_gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "reference: {} differences, {} seeding, {} held-out episodes, eps {} (scale units), {} \
-         rollouts; |g| {:.4e}, error floor {:.3e} (scale units)",
-        r.estimator, r.seeding, r.episodes, r.eps, r.rollouts, ref_norm, r.error_floor
-    );
+    let _ = writeln!(s, "reference: {}", describe(r));
+    analytic_lines(report, &mut s);
     let _ = writeln!(
         s,
         "\n{:<13} {:<11} {:>6} {:>8} {:>9} {:>11} {:>9} {:>7}",
@@ -119,6 +205,7 @@ pub fn claims(report: &StudyReport) -> Vec<String> {
             ));
         }
     }
+    out.extend(compare::claims(report));
     for seeding in Seeding::ALL {
         if let Some(row) = series(report, Method::LrParameter, seeding).last() {
             out.push(format!(

@@ -10,12 +10,27 @@ fn center_of(means: &[f64], scored: bool) -> Option<f64> {
     scored.then(|| means[0])
 }
 
+/// Each parameter's place among those differenced: `None` for a fixed one, which costs no
+/// rollouts.
+fn free_slots(ctx: &Context<'_>) -> Vec<Option<usize>> {
+    let mut next = 0;
+    (0..ctx.theta.len())
+        .map(|j| {
+            (!ctx.space.is_fixed(j)).then(|| {
+                next += 1;
+                next - 1
+            })
+        })
+        .collect()
+}
+
 /// Forward differences; where `theta + h` would leave the bounds, a backward difference.
 pub fn forward(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let mut points = ctx.theta.to_vec();
     let mut steps = vec![0.0; n];
-    for j in 0..n {
+    let free = free_slots(ctx);
+    for j in (0..n).filter(|&j| free[j].is_some()) {
         let h = ctx.settings.eps * ctx.space.scale()[j];
         let mut p = ctx.theta.to_vec();
         let up = ctx.space.clamp_coord(j, ctx.theta[j] + h);
@@ -29,12 +44,9 @@ pub fn forward(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     }
     let (means, counts) = ctx.point_means(&points, true)?;
     let gradient = (0..n)
-        .map(|j| {
-            if steps[j] == 0.0 {
-                0.0
-            } else {
-                (means[j + 1] - means[0]) / steps[j]
-            }
+        .map(|j| match free[j] {
+            Some(slot) if steps[j] != 0.0 => (means[slot + 1] - means[0]) / steps[j],
+            _ => 0.0,
         })
         .collect();
     Ok(Estimate {
@@ -49,7 +61,8 @@ pub fn central(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     let n = ctx.theta.len();
     let mut points = ctx.theta.to_vec();
     let mut widths = vec![0.0; n];
-    for j in 0..n {
+    let free = free_slots(ctx);
+    for j in (0..n).filter(|&j| free[j].is_some()) {
         let h = ctx.settings.eps * ctx.space.scale()[j];
         let plus = ctx.space.clamp_coord(j, ctx.theta[j] + h);
         let minus = ctx.space.clamp_coord(j, ctx.theta[j] - h);
@@ -62,12 +75,11 @@ pub fn central(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
     }
     let (means, counts) = ctx.point_means(&points, false)?;
     let gradient = (0..n)
-        .map(|j| {
-            if widths[j] == 0.0 {
-                0.0
-            } else {
-                (means[1 + 2 * j] - means[2 + 2 * j]) / widths[j]
+        .map(|j| match free[j] {
+            Some(slot) if widths[j] != 0.0 => {
+                (means[1 + 2 * slot] - means[2 + 2 * slot]) / widths[j]
             }
+            _ => 0.0,
         })
         .collect();
     Ok(Estimate {

@@ -24,13 +24,23 @@ pub fn estimate(ctx: &Context<'_>) -> Result<Estimate, EvaluatorError> {
         for j in 0..n {
             let s = rng.random_range(0..3u8) as i8 - 1;
             signs[i * n + j] = s;
-            delta[j] = f64::from(s) * ctx.settings.eps * ctx.space.scale()[j];
+            // A fixed parameter's sign is drawn all the same, so that the others' draws do
+            // not depend on which are fixed.
+            let size = if ctx.space.is_fixed(j) {
+                0.0
+            } else {
+                ctx.settings.eps
+            };
+            delta[j] = f64::from(s) * size * ctx.space.scale()[j];
         }
         ctx.push_perturbed(&mut points, &delta, &mut actual);
     }
     let (means, counts) = ctx.point_means(&points, false)?;
     let gradient = (0..n)
         .map(|j| {
+            if ctx.space.is_fixed(j) {
+                return 0.0;
+            }
             let mut sum = [0.0; 3];
             let mut count = [0usize; 3];
             for i in 0..t {

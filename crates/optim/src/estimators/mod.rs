@@ -365,6 +365,13 @@ impl Estimator {
                 )
             }
         }?;
+        // A fixed parameter is never stepped, whatever a method's estimate says of it.
+        let mut estimate = estimate;
+        for (j, g) in estimate.gradient.iter_mut().enumerate() {
+            if space.is_fixed(j) {
+                *g = 0.0;
+            }
+        }
         Ok(estimate)
     }
 }

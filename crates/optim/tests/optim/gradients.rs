@@ -302,3 +302,50 @@ fn perturbations_respect_bounds_and_gradients_stay_sensible() {
         }
     }
 }
+
+#[test]
+fn a_fixed_parameter_is_neither_stepped_nor_differenced() {
+    // Parameter 1 held at 0.3: every method's gradient is 0 there and the free ones keep
+    // their estimate's sign (the ascent direction, +); the differences spend no rollouts on it.
+    let q = NoisyQuadratic::new(vec![1.0, -2.0, 0.5], vec![1.0, 0.5, 2.0], 0.0);
+    let free = ParamSpace::new(vec![1.0; 3]).unwrap();
+    let fixed = free.clone().with_fixed(1, 0.3).unwrap();
+    assert!(fixed.is_fixed(1) && !fixed.is_fixed(0) && !free.is_fixed(1));
+    let theta = [0.0, 0.3, 0.0];
+    let eval = evaluator();
+    for method in [
+        Method::Forward,
+        Method::Central,
+        Method::KohlStone,
+        Method::LrParameter,
+    ] {
+        let settings = EstimatorSettings::new(method, Seeding::Common, 2, 0.05, 0.1, 3);
+        let run = |space: &ParamSpace| {
+            Estimator::new(settings.clone())
+                .estimate(&eval, &q, space, &theta, &SeedStreams::new(7), 0, false)
+                .unwrap()
+        };
+        let (with, without) = (run(&fixed), run(&free));
+        assert_eq!(with.gradient[1], 0.0, "{method:?}: {:?}", with.gradient);
+        assert!(
+            without.gradient[1] != 0.0,
+            "{method:?}: {:?}",
+            without.gradient
+        );
+        // Three likelihood-ratio pairs are too few for the free coordinates' signs.
+        let signs_hold = !matches!(method, Method::LrParameter);
+        for j in [0, 2] {
+            assert!(
+                !signs_hold || with.gradient[j] > 0.0,
+                "{method:?}: {:?}",
+                with.gradient
+            );
+        }
+        if matches!(method, Method::Central) {
+            assert_eq!(without.counts.rollouts - with.counts.rollouts, 2 * 2);
+        }
+    }
+    // A fixed value must lie within the bounds.
+    let bounded = free.with_bounds(vec![0.0; 3], vec![1.0; 3]).unwrap();
+    assert!(bounded.with_fixed(1, 2.0).is_err());
+}

@@ -354,6 +354,8 @@ fn held_out_seeds_are_never_search_seeds() {
 }
 
 #[test]
+// Test code is exempt from the 80-line rule: one claim, checked key by key.
+#[allow(clippy::too_many_lines)]
 fn config_keys_defaults_and_errors() {
     let config: SearchConfig = toml::from_str(
         r#"

@@ -5,9 +5,9 @@
 
 use kestrel_optim::prelude::*;
 use kestrel_optim::study::{
-    StudyConfig, StudyReport, StudyRow, run_study, run_study_with_progress,
+    NOT_DIFFERENTIABLE, StudyConfig, StudyReport, StudyRow, run_study, run_study_with_progress,
 };
-use kestrel_optim::testing::LinearQuadratic;
+use kestrel_optim::testing::{LinearQuadratic, NoisyQuadratic};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 fn slope(report: &StudyReport, method: Method, seeding: Seeding) -> f64 {
@@ -157,8 +157,11 @@ fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
     assert_eq!(seen, report.rows.len());
     assert_eq!(
         objective.0.load(Ordering::Relaxed) as usize,
-        config.planned_rollouts(3)
+        config.planned_rollouts(3, false)
     );
+    // The default estimators include analytic; this objective has no exact gradient.
+    assert_eq!(report.skipped.len(), 1);
+    assert_eq!(report.reference.estimator, Method::Central);
     assert_eq!(report.reference.rollouts, 2 * 3 * 50);
 
     let bad = StudyConfig {
@@ -171,4 +174,159 @@ fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
             .to_string()
             .starts_with("key `gradient.estimators`")
     );
+}
+
+/// A study of central differences and the analytic gradient on `objective` at theta, the
+/// analytic gradient counted at `cost` rollouts.
+fn analytic_study(objective: &dyn Objective, cost: f64) -> StudyReport {
+    let config = StudyConfig {
+        estimators: vec![Method::Central, Method::Analytic],
+        seedings: vec![Seeding::Fixed, Seeding::Independent],
+        min_rollouts: 12,
+        max_rollouts: 768,
+        budgets: 4,
+        repetitions: 8,
+        eps_grid: vec![0.01, 0.1],
+        reference_episodes: 4000,
+        analytic_cost: Some(cost),
+        seed: 2,
+        ..StudyConfig::default()
+    };
+    let eval = LocalEvaluator::new(2).unwrap();
+    run_study(
+        &eval,
+        objective,
+        &ParamSpace::unit(3),
+        &[0.5, 0.5, 0.0],
+        &config,
+    )
+    .unwrap()
+}
+
+fn rows_of(report: &StudyReport, method: Method, seeding: Seeding) -> Vec<StudyRow> {
+    report
+        .rows
+        .iter()
+        .filter(|r| r.estimator == method && r.seeding == seeding)
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn on_the_lq_system_analytic_beats_central_at_every_equal_budget() {
+    // Counted at 2 rollouts a gradient, analytic averages 3 times the scenarios central's
+    // 6 rollouts a scenario do, with no truncation error: its RMSE is about sqrt(3) times
+    // smaller, and it falls like N^-1/2 under both seedings.
+    let report = analytic_study(&LinearQuadratic, 2.0);
+    assert_eq!(report.reference.estimator, Method::Analytic);
+    assert_eq!(report.reference.eps, 0.0);
+    for seeding in [Seeding::Fixed, Seeding::Independent] {
+        let analytic = rows_of(&report, Method::Analytic, seeding);
+        let central = rows_of(&report, Method::Central, seeding);
+        assert_eq!(analytic.len(), central.len());
+        for (a, c) in analytic.iter().zip(&central) {
+            // The same budgets: 12 rollouts are 6 gradients or 2 scenarios.
+            assert_eq!((a.n, a.episodes), (c.n, 3 * c.episodes), "{a:?} {c:?}");
+            assert!(a.rmse < c.rmse, "{seeding}: {a:?} vs {c:?}");
+        }
+        let fit = report
+            .fits
+            .iter()
+            .find(|f| f.estimator == Method::Analytic && f.seeding == seeding)
+            .unwrap();
+        assert!((-0.65..=-0.35).contains(&fit.slope), "{fit:?}");
+    }
+    // Central differences of eps 0.01 on the reference's scenarios: the analytic reference
+    // to their truncation.
+    let agreement = report.reference_agreement.as_ref().unwrap();
+    assert!(agreement.cosine > 0.99999, "{agreement:?}");
+    assert!(agreement.relative_error < 1e-3, "{agreement:?}");
+    let fd = report.finite_difference_reference.as_ref().unwrap();
+    assert_eq!((fd.estimator, fd.rollouts), (Method::Central, 6 * 4000));
+    let cost = report.analytic_cost.as_ref().unwrap();
+    assert_eq!(cost.rollout_equivalents, 2.0);
+    assert!(cost.measured_rollout_equivalents > 0.0 && cost.rounds.len() == 5);
+}
+
+#[test]
+fn where_every_scenario_has_the_same_gradient_analytic_has_no_error_and_central_some() {
+    // Additive noise only (the optimum does not move): each scenario's gradient is the
+    // closed form, so the analytic estimate is the reference to rounding; central
+    // differences see the noise under independent seeding.
+    struct Shifted(NoisyQuadratic);
+    impl Objective for Shifted {
+        fn dim(&self) -> usize {
+            3
+        }
+        fn rollout(&self, p: &[f64], seed: u64) -> Rollout {
+            let noise = ScenarioRng::new(seed).normal();
+            let r = self.0.rollout(p, 0);
+            Rollout::completed(r.episode_return + noise, 1)
+        }
+        fn as_differentiable(&self) -> Option<&dyn Differentiable> {
+            Some(self)
+        }
+    }
+    impl Differentiable for Shifted {
+        fn gradient(&self, p: &[f64], seed: u64, out: &mut [f64]) -> Rollout {
+            out.copy_from_slice(&self.0.gradient(p));
+            self.rollout(p, seed)
+        }
+    }
+    let q = Shifted(NoisyQuadratic::new(
+        vec![1.0, -2.0, 0.5],
+        vec![1.0, 3.0, 0.5],
+        0.0,
+    ));
+    let report = analytic_study(&q, 6.0);
+    let g = report
+        .reference
+        .scaled_gradient
+        .iter()
+        .map(|v| v * v)
+        .sum::<f64>()
+        .sqrt();
+    for row in rows_of(&report, Method::Analytic, Seeding::Independent) {
+        assert!(row.rmse <= 1e-12 * g, "{row:?}");
+        assert!(row.cosine > 1.0 - 1e-12, "{row:?}");
+    }
+    for row in rows_of(&report, Method::Central, Seeding::Independent) {
+        assert!(row.rmse > 1e-3 * g, "{row:?}");
+    }
+}
+
+#[test]
+fn without_an_exact_gradient_analytic_is_skipped_with_the_reason() {
+    /// The LQ system with its gradient hidden, as the gait's contacts hide one.
+    struct Opaque;
+    impl Objective for Opaque {
+        fn dim(&self) -> usize {
+            3
+        }
+        fn rollout(&self, p: &[f64], seed: u64) -> Rollout {
+            LinearQuadratic.rollout(p, seed)
+        }
+    }
+    let config = StudyConfig {
+        estimators: vec![Method::Central, Method::Analytic],
+        seedings: vec![Seeding::Fixed],
+        min_rollouts: 12,
+        max_rollouts: 48,
+        budgets: 2,
+        repetitions: 2,
+        reference_episodes: 50,
+        ..StudyConfig::default()
+    };
+    let eval = LocalEvaluator::new(1).unwrap();
+    let space = ParamSpace::unit(3);
+    let report = run_study(&eval, &Opaque, &space, &[0.5, 0.5, 0.0], &config).unwrap();
+    assert_eq!(report.reference.estimator, Method::Central);
+    assert!(report.finite_difference_reference.is_none());
+    assert!(report.reference_agreement.is_none() && report.analytic_cost.is_none());
+    assert!(report.rows.iter().all(|r| r.estimator == Method::Central));
+    assert_eq!(report.rows.len(), 2);
+    assert_eq!(report.skipped.len(), 1);
+    assert_eq!(report.skipped[0].estimator, Method::Analytic);
+    assert_eq!(report.skipped[0].reason, NOT_DIFFERENTIABLE);
+    assert!(NOT_DIFFERENTIABLE.contains("no exact gradient"));
 }

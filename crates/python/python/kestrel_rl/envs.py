@@ -18,7 +18,13 @@
   progress (m) per control step.
   Terminated on a fall, truncated at the episode length.
 
-Both step in Rust with the GIL released. ``reset(seed=s)`` runs scenario ``s`` of the Rust
+Both step in Rust with the GIL released. ``render_mode="rgb_array"`` draws the robot on the
+CPU (its collision shapes, flat-shaded, on a ground grid, the camera following it) into a
+``uint8 [height, width, 3]`` frame, ``width`` x ``height`` pixels (480 x 480 by default);
+``"human"`` shows the frames in a pygame window where pygame and a display exist. Stepping
+does no drawing unless a frame is asked for. ``normalize_actions=True`` makes the action
+space [-1, 1] in every component, mapped affinely onto the physical limits (-1 the lower
+limit, 1 the upper; ``kestrel_rl._actions``); the default is the physical space. ``reset(seed=s)`` runs scenario ``s`` of the Rust
 environment (its gusts and wind, or terrain and friction), so a seeded episode is the Rust
 episode step for step; ``reset()`` without a seed draws the scenario seed from the
 environment's ``np_random``. The vector classes step all their environments in Rust on a
@@ -38,6 +44,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _native
+from ._actions import ActionScale
+from ._view import DEFAULT_SIZE, Window, check_render, render_modes
 
 __all__ = [
     "HelicopterHoverEnv",
@@ -100,25 +108,50 @@ def _spaces(described: dict[str, Any], dtype: type) -> tuple[spaces.Box, spaces.
     return observation, action
 
 
-class _KestrelEnv(gym.Env):
-    """What both single environments share: a native environment, seeded resets."""
+def _fps(described: dict[str, Any]) -> float:
+    """The control rate, Hz: the quadruped's control period is a float32 (0.01 s is
+    0.0099999998 s), rounded back to the rate it was set as."""
+    return float(f"{described['control_hz']:.6g}")
 
-    metadata: dict[str, Any] = {"render_modes": []}
+
+class _KestrelEnv(gym.Env):
+    """What both single environments share: a native environment, seeded resets, frames
+    drawn in Rust, and the optional normalised action space."""
+
+    #: Every mode an env may offer; an instance's ``metadata`` lists those it can honour on
+    #: this machine (``"human"`` needs pygame and a display).
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"]}
     _dtype: type = np.float64
 
-    def __init__(self, native: Any, render_mode: str | None) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode={render_mode!r}: kestrel's environments do not render")
+    def __init__(
+        self,
+        native: Any,
+        render_mode: str | None,
+        width: int,
+        height: int,
+        normalize_actions: bool,
+    ) -> None:
+        modes = render_modes()
+        check_render(render_mode, modes, width, height)
         self.render_mode = render_mode
+        #: The frame size ``render()`` draws, pixels.
+        self.width, self.height = int(width), int(height)
         self._sim = native
         described = native.describe()
-        self.observation_space, self.action_space = _spaces(described, self._dtype)
+        # One frame per control step of simulated time.
+        self.metadata = {"render_modes": modes, "render_fps": _fps(described)}
+        self.observation_space, physical = _spaces(described, self._dtype)
+        #: The physical action space (joint angles, controls) whatever ``action_space`` is.
+        self.physical_action_space: spaces.Box = physical
+        self._scale = ActionScale(physical) if normalize_actions else None
+        self.action_space = self._scale.space if self._scale else physical
         #: Control steps in one episode (it is truncated after the last).
         self.episode_steps: int = described["episode_steps"]
         #: The observation's entries by name.
         self.observation_names: list[str] = described["observation_names"]
         #: The action's entries by name.
         self.action_names: list[str] = described["action_names"]
+        self._window = Window(type(self).__name__, _fps(described))
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -129,11 +162,34 @@ class _KestrelEnv(gym.Env):
         """
         super().reset(seed=seed)
         scenario = int(self.np_random.integers(SEED_BOUND)) if seed is None else seed
-        return self._sim.reset(scenario), {"seed": scenario}
+        observation = self._sim.reset(scenario)
+        if self.render_mode == "human":
+            self.render()
+        return observation, {"seed": scenario}
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control step; ``info`` holds the episode's outcome when it ends."""
-        return self._sim.step(action)
+        if self._scale is not None:
+            action = self._scale.physical(action)
+        result = self._sim.step(action)
+        if self.render_mode == "human":
+            self.render()
+        return result
+
+    def render(self) -> np.ndarray | None:
+        """The robot now: an RGB ``uint8 [height, width, 3]`` frame (``"rgb_array"``), or
+        shown in the window (``"human"``, returning ``None``); ``None`` without a mode."""
+        if self.render_mode is None:
+            return None
+        frame = self._sim.render(self.width, self.height)
+        if self.render_mode == "human":
+            self._window.show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        self._window.close()
+        super().close()
 
 
 class HelicopterHoverEnv(_KestrelEnv):
@@ -148,6 +204,9 @@ class HelicopterHoverEnv(_KestrelEnv):
         episode_steps: control steps per episode (10 per second).
         urdf: the helicopter's URDF.
         env: any other ``[env]`` keys (``{"crash": {"max_tilt_deg": 45}}``).
+        render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (see the module).
+        width, height: the frame size ``render()`` draws, pixels.
+        normalize_actions: actions in [-1, 1] (already the hover's physical space).
     """
 
     _dtype = np.float64
@@ -162,9 +221,13 @@ class HelicopterHoverEnv(_KestrelEnv):
         urdf: Path | None = None,
         env: Mapping[str, Any] | None = None,
         render_mode: str | None = None,
+        width: int = DEFAULT_SIZE,
+        height: int = DEFAULT_SIZE,
+        normalize_actions: bool = False,
     ) -> None:
         settings = hover_settings(env, wind, gusts, episode_steps)
-        super().__init__(_native.HoverEnv(config, settings, urdf), render_mode)
+        native = _native.HoverEnv(config, settings, urdf)
+        super().__init__(native, render_mode, width, height, normalize_actions)
 
 
 class QuadrupedWalkEnv(_KestrelEnv):
@@ -179,6 +242,9 @@ class QuadrupedWalkEnv(_KestrelEnv):
         friction: the ground's friction, or a ``(low, high)`` range drawn per scenario.
         episode_s: seconds per episode (100 control steps per second by default).
         env: any other ``[env]`` keys (``{"kp": 10.0, "fall": {"max_tilt_deg": 45}}``).
+        render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (see the module).
+        width, height: the frame size ``render()`` draws, pixels.
+        normalize_actions: actions in [-1, 1], mapped affinely onto the joint limits.
     """
 
     _dtype = np.float32
@@ -193,9 +259,13 @@ class QuadrupedWalkEnv(_KestrelEnv):
         episode_s: float | None = None,
         env: Mapping[str, Any] | None = None,
         render_mode: str | None = None,
+        width: int = DEFAULT_SIZE,
+        height: int = DEFAULT_SIZE,
+        normalize_actions: bool = False,
     ) -> None:
         settings = quadruped_settings(env, terrain, friction, episode_s)
-        super().__init__(_native.QuadrupedEnv(config, settings, urdf), render_mode)
+        native = _native.QuadrupedEnv(config, settings, urdf)
+        super().__init__(native, render_mode, width, height, normalize_actions)
 
 
 class _KestrelVecEnv(VectorEnv):
@@ -203,26 +273,46 @@ class _KestrelVecEnv(VectorEnv):
 
     Environment ``i`` of ``reset(seed=s)`` runs scenario ``s + i``; when an episode ends, the
     next step resets that environment (ignoring its action, reward 0) on the scenario that
-    follows its last one (``splitmix64`` of it).
+    follows its last one (``splitmix64`` of it). With ``render_mode="rgb_array"``,
+    ``render()`` returns one frame per environment (a tuple, as Gymnasium's vector API
+    expects; ``gymnasium.wrappers.vector.RecordVideo`` and ``HumanRendering`` tile them),
+    drawn in Rust in parallel.
     """
 
-    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata: dict[str, Any] = {
+        "render_modes": ["rgb_array"],
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
     _dtype: type = np.float64
 
-    def __init__(self, native: Any, num_envs: int, max_episode_steps: int | None) -> None:
+    def __init__(
+        self,
+        native: Any,
+        num_envs: int,
+        max_episode_steps: int | None,
+        render_mode: str | None,
+        width: int,
+        height: int,
+        normalize_actions: bool,
+    ) -> None:
         if max_episode_steps is not None:
             raise ValueError(
                 "max_episode_steps: set the episode length with episode_steps= (hover) or "
                 "episode_s= (quadruped)"
             )
+        check_render(render_mode, self.metadata["render_modes"], width, height)
         self._sim = native
         self.num_envs = num_envs
         described = native.describe()
-        self.single_observation_space, self.single_action_space = _spaces(described, self._dtype)
+        self.metadata = {**self.metadata, "render_fps": _fps(described)}
+        self.single_observation_space, physical = _spaces(described, self._dtype)
+        self._scale = ActionScale(physical) if normalize_actions else None
+        self.single_action_space = self._scale.space if self._scale else physical
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.episode_steps: int = described["episode_steps"]
-        self.render_mode = None
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
 
     def reset(
         self, *, seed: int | Sequence[int] | None = None, options: dict[str, Any] | None = None
@@ -242,13 +332,23 @@ class _KestrelVecEnv(VectorEnv):
     def step(
         self, actions: Any
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        if self._scale is not None:
+            actions = self._scale.physical(actions)
         observations, rewards, terminated, truncated = self._sim.step(actions)
         return observations, rewards, terminated, truncated, {}
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """Every environment's robot now: one RGB ``uint8 [height, width, 3]`` frame each
+        (``None`` without a render mode)."""
+        if self.render_mode is None:
+            return None
+        return tuple(self._sim.render(self.width, self.height))
 
 
 class HelicopterHoverVecEnv(_KestrelVecEnv):
     """``num_envs`` hover environments stepped together in Rust on ``threads`` workers
-    (default: one per core); the other arguments as :class:`HelicopterHoverEnv`'s."""
+    (default: one per core); the other arguments as :class:`HelicopterHoverEnv`'s
+    (``render_mode`` ``None`` or ``"rgb_array"``)."""
 
     _dtype = np.float64
 
@@ -264,15 +364,22 @@ class HelicopterHoverVecEnv(_KestrelVecEnv):
         env: Mapping[str, Any] | None = None,
         threads: int | None = None,
         max_episode_steps: int | None = None,
+        render_mode: str | None = None,
+        width: int = DEFAULT_SIZE,
+        height: int = DEFAULT_SIZE,
+        normalize_actions: bool = False,
     ) -> None:
         settings = hover_settings(env, wind, gusts, episode_steps)
         native = _native.HoverVecEnv(num_envs, config, settings, urdf, threads)
-        super().__init__(native, num_envs, max_episode_steps)
+        super().__init__(
+            native, num_envs, max_episode_steps, render_mode, width, height, normalize_actions
+        )
 
 
 class QuadrupedWalkVecEnv(_KestrelVecEnv):
     """``num_envs`` quadruped environments stepped together in Rust on ``threads`` workers
-    (default: one per core); the other arguments as :class:`QuadrupedWalkEnv`'s."""
+    (default: one per core); the other arguments as :class:`QuadrupedWalkEnv`'s
+    (``render_mode`` ``None`` or ``"rgb_array"``)."""
 
     _dtype = np.float32
 
@@ -288,7 +395,13 @@ class QuadrupedWalkVecEnv(_KestrelVecEnv):
         env: Mapping[str, Any] | None = None,
         threads: int | None = None,
         max_episode_steps: int | None = None,
+        render_mode: str | None = None,
+        width: int = DEFAULT_SIZE,
+        height: int = DEFAULT_SIZE,
+        normalize_actions: bool = False,
     ) -> None:
         settings = quadruped_settings(env, terrain, friction, episode_s)
         native = _native.QuadrupedVecEnv(num_envs, config, settings, urdf, threads)
-        super().__init__(native, num_envs, max_episode_steps)
+        super().__init__(
+            native, num_envs, max_episode_steps, render_mode, width, height, normalize_actions
+        )

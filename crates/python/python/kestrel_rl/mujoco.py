@@ -1,14 +1,17 @@
 """A sim-to-sim check: kestrel's gaits replayed in MuJoCo, and compared with kestrel's own run.
 
 A gait that only walks in rapier exploits the simulator. This module rebuilds the robot in
-MuJoCo (the ``mujoco`` package, which reads the URDF itself), drives it with the joint
+MuJoCo (the ``mujoco`` package, which reads the URDF or MJCF file itself), drives it with the joint
 targets kestrel's open-loop gait controller sends (``GaitTask.gait_targets``) through the
 same servo model, and measures what kestrel's env measures: forward distance and speed,
 falls, servo saturation, torso tilt, and the height the robot stands at.
 
 What is the same in both engines (taken from ``GaitTask.replay_setup()``):
 
-- the URDF's links, masses, inertias and joints; a free-floating base; flat ground;
+- the file's links (bodies), masses, inertias and joints; a free-floating base (an MJCF's own
+  free joint); flat ground. An MJCF's own actuators are switched off (the servo model below
+  drives its joints) and its mesh geoms, textures and materials are left out (kestrel
+  collides with primitive shapes; the meshes of a Menagerie model are visual);
 - the servo model, evaluated in Python at every physics step exactly as kestrel's
   ``QuadrupedEnv::drive`` does: the target clamped into the joint limits, the PD torque
   ``kp (target - q) + kd (reference - qdot)``, where the velocity reference is the clamped
@@ -16,7 +19,8 @@ What is the same in both engines (taken from ``GaitTask.replay_setup()``):
   and with ``velocity_feedforward`` off), capped at the available torque (``effort`` scaled by
   ``1 - |qdot| / velocity`` while driving along the motion, the full ``effort`` while
   braking), applied as a joint torque (no MuJoCo actuators, so nothing else clamps it);
-- each joint's damping and the rotor armature; the physics step and control period;
+- each joint's damping, rotor armature and dry friction (``frictionloss``); the physics
+  step and control period;
 - the contact model's shapes: foot spheres and the base's own shapes touch the ground, the
   leg segments touch nothing and the robot never touches itself; one Coulomb friction
   coefficient on every contact, no torsional or rolling friction (``condim`` 3);
@@ -112,7 +116,11 @@ class ServoModel:
     def __init__(self, setup: dict[str, Any]):
         servos = setup["servos"]
         self.effort = np.array([s["effort_nm"] for s in servos])
-        self.velocity = np.array([s["velocity_rad_s"] for s in servos])
+        # An MJCF servo has no motor speed: infinite, which JSON carries as null.
+        self.velocity = np.array(
+            [np.inf if s["velocity_rad_s"] is None else s["velocity_rad_s"] for s in servos],
+            dtype=float,
+        )
         self.kp = np.array([s["kp"] for s in servos])
         self.kd = np.array([s["kd"] for s in servos])
         self.lower, self.upper = np.array([s["limits_rad"] for s in servos]).T
@@ -160,9 +168,9 @@ class ServoModel:
 def build_model(
     setup: dict[str, Any], friction: float, contact_timeconst_s: float | None = None
 ) -> mujoco.MjModel:
-    """The robot of ``setup`` (``GaitTask.replay_setup()``) in MuJoCo: its URDF with a free
-    base on a flat floor, kestrel's joint damping, armature, time step, contact shapes and one
-    friction coefficient ``friction``.
+    """The robot of ``setup`` (``GaitTask.replay_setup()``) in MuJoCo: its URDF or MJCF with a
+    free base on a flat floor, kestrel's joint damping, armature, friction, time step, contact
+    shapes and one friction coefficient ``friction``; an MJCF's actuators produce no force.
 
     MuJoCo's default integrator, semi-implicit Euler (as rapier's; joint damping implicit).
     ``implicitfast`` gives the same numbers to the last digit here: with the torques applied
@@ -171,17 +179,45 @@ def build_model(
     MuJoCo recommends, twice the time step (0.02 s, MuJoCo's own default, changes speeds by
     1% or less).
     """
-    spec = mujoco.MjSpec.from_file(str(setup["urdf"]))
+    spec = mujoco.MjSpec.from_file(str(setup["robot_file"]))
     spec.option.timestep = setup["dt"]
-    spec.body(setup["base_link"]).add_freejoint(name="base")
+    if setup["robot_format"] == "mjcf":
+        _drop_visual_assets(spec)
+    else:
+        spec.body(setup["base_link"]).add_freejoint(name="base")
     for foot in setup["feet"]:
         _name_foot(spec, foot["link"])
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[50.0, 50.0, 0.1])
     model = spec.compile()
+    # The file's actuators (an MJCF's position servos) produce no force: the servo model
+    # computes the joint torques itself.
+    model.actuator_gainprm[:] = 0.0
+    model.actuator_biasprm[:] = 0.0
     _set_joint_dynamics(model, setup)
     timeconst = 2.0 * setup["dt"] if contact_timeconst_s is None else contact_timeconst_s
     _set_contacts(model, setup, friction, timeconst)
     return model
+
+
+def _drop_visual_assets(spec: mujoco.MjSpec) -> None:
+    """An MJCF without its mesh geoms, meshes, textures and materials: kestrel collides with
+    the primitive geoms alone, and a model's mesh files (visual in the Menagerie's
+    quadrupeds) need not be there."""
+    for geom in [g for g in spec.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
+        spec.delete(geom)
+    for geom in spec.geoms:
+        geom.material = ""
+    for asset in [*spec.meshes, *spec.materials, *spec.textures]:
+        spec.delete(asset)
+
+
+def base_qpos_address(model: mujoco.MjModel, base_link: str) -> int:
+    """Where the base's free joint (kestrel's ``base``, or an MJCF's own) starts in qpos."""
+    body = model.body(base_link)
+    for j in range(body.jntadr[0], body.jntadr[0] + body.jntnum[0]):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+            return int(model.jnt_qposadr[j])
+    raise ValueError(f"body {base_link!r} has no free joint")
 
 
 def _name_foot(spec: mujoco.MjSpec, link: str) -> None:
@@ -194,12 +230,14 @@ def _name_foot(spec: mujoco.MjSpec, link: str) -> None:
 
 
 def _set_joint_dynamics(model: mujoco.MjModel, setup: dict[str, Any]) -> None:
-    """kestrel's damping and armature on each leg joint, and no joint-level torque clamp
-    (the importer turns URDF ``effort`` into one; the servo model caps the torque itself)."""
+    """kestrel's damping, armature and dry friction on each leg joint, and no joint-level
+    torque clamp (the importer turns URDF ``effort`` into one; the servo model caps the torque
+    itself)."""
     for servo in setup["servos"]:
         joint = model.joint(servo["joint"])
         model.dof_damping[joint.dofadr] = servo["damping_nms"]
-        model.dof_armature[joint.dofadr] = setup["armature"]
+        model.dof_armature[joint.dofadr] = servo["armature"]
+        model.dof_frictionloss[joint.dofadr] = servo["friction_nm"]
         model.jnt_actfrclimited[joint.id] = 0
 
 
@@ -237,7 +275,7 @@ class MujocoQuadruped:
         self.qpos_index = np.array([j.qposadr[0] for j in joints])
         self.dof_index = np.array([j.dofadr[0] for j in joints])
         self.base = model.body(setup["base_link"]).id
-        self.base_qpos = model.joint("base").qposadr[0]
+        self.base_qpos = base_qpos_address(model, setup["base_link"])
         self.feet = [model.geom(f"foot:{f['link']}").id for f in setup["feet"]]
         # The body frame's axes (forward, left, up) as columns, in the base link's frame.
         self.body_axes = np.array(setup["body_frame"]).T

@@ -13,10 +13,12 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use rayon::prelude::*;
 
 use kestrel_sim::helicopter::HoverEnv;
 use kestrel_sim::quadruped::QuadrupedEnv;
 
+use super::render::Camera;
 use super::stepper::Stepper;
 use super::vector::VecStepper;
 use super::{Sim, reference};
@@ -39,6 +41,23 @@ fn matrix<'py, T: numpy::Element>(
         .into_any())
 }
 
+/// RGB images of `width` x `height`, row-major, as a numpy `uint8 [height, width, 3]` (one
+/// environment's) or `[n, height, width, 3]` (a batch of `n`, a vector env's).
+fn image(
+    py: Python<'_>,
+    rgb: Vec<u8>,
+    batch: Option<usize>,
+    width: u32,
+    height: u32,
+) -> PyResult<Bound<'_, PyAny>> {
+    let (w, h) = (width as usize, height as usize);
+    let array = PyArray1::from_vec(py, rgb);
+    Ok(match batch {
+        None => array.reshape([h, w, 3])?.into_any(),
+        Some(n) => array.reshape([n, h, w, 3])?.into_any(),
+    })
+}
+
 /// The bounds and names both classes of a simulator report.
 fn describe<'py, E: Sim>(
     py: Python<'py>,
@@ -55,6 +74,7 @@ fn describe<'py, E: Sim>(
     d.set_item("observation_names", env.observation_names())?;
     d.set_item("action_names", env.action_names())?;
     d.set_item("episode_steps", env.episode_steps())?;
+    d.set_item("control_hz", env.control_hz())?;
     Ok(d)
 }
 
@@ -65,6 +85,8 @@ macro_rules! env_classes {
         pub struct $single {
             settings: <$sim as Sim>::Settings,
             stepper: Mutex<Stepper<$sim>>,
+            /// Taken after `stepper`, never before it.
+            camera: Mutex<Camera>,
         }
 
         #[pymethods]
@@ -80,7 +102,7 @@ macro_rules! env_classes {
             ) -> PyResult<Self> {
                 let settings = <$sim>::settings(config, env, urdf)?;
                 let stepper = Mutex::new(Stepper::new(<$sim>::build(&settings)?));
-                Ok(Self { settings, stepper })
+                Ok(Self { settings, stepper, camera: Mutex::default() })
             }
 
             /// Observation and action bounds, names and the episode length.
@@ -91,8 +113,26 @@ macro_rules! env_classes {
 
             /// Starts an episode from scenario `seed`; returns the first observation.
             fn reset<'py>(&self, py: Python<'py>, seed: u64) -> Bound<'py, PyArray1<<$sim as Sim>::Obs>> {
-                let observation = py.detach(|| lock(&self.stepper).reset(seed));
+                let observation = py.detach(|| {
+                    let observation = lock(&self.stepper).reset(seed);
+                    lock(&self.camera).reframe();
+                    observation
+                });
                 PyArray1::from_vec(py, observation)
+            }
+
+            /// The robot now, drawn on the CPU: RGB `uint8 [height, width, 3]`.
+            fn render<'py>(
+                &self,
+                py: Python<'py>,
+                width: u32,
+                height: u32,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let rgb = py.detach(|| {
+                    let stepper = lock(&self.stepper);
+                    lock(&self.camera).frame(&stepper.env, &self.settings, width, height)
+                })?;
+                image(py, rgb, None, width, height)
             }
 
             /// One control step: `(observation, reward, terminated, truncated, info)`.
@@ -152,6 +192,8 @@ macro_rules! env_classes {
             settings: <$sim as Sim>::Settings,
             threads: Option<usize>,
             envs: Mutex<VecStepper<$sim>>,
+            /// One per environment; taken after `envs`, never before it.
+            cameras: Mutex<Vec<Camera>>,
         }
 
         #[pymethods]
@@ -174,7 +216,8 @@ macro_rules! env_classes {
                 let settings = <$sim>::settings(config, env, urdf)?;
                 let envs: PyResult<Vec<_>> =
                     (0..num_envs).map(|_| <$sim>::build(&settings)).collect();
-                Ok(Self { settings, threads, envs: Mutex::new(VecStepper::new(envs?)) })
+                let cameras = Mutex::new((0..num_envs).map(|_| Camera::default()).collect());
+                Ok(Self { settings, threads, envs: Mutex::new(VecStepper::new(envs?)), cameras })
             }
 
             /// Observation and action bounds of one environment, names and episode length.
@@ -192,8 +235,37 @@ macro_rules! env_classes {
                 let n = lock(&self.envs).len();
                 let seeds = arrays::vector("seeds", &seeds, Some(n))?;
                 let pool = pools::pool(self.threads)?;
-                let observations = py.detach(|| pool.install(|| lock(&self.envs).reset(&seeds)));
+                let observations = py.detach(|| {
+                    let observations = pool.install(|| lock(&self.envs).reset(&seeds));
+                    lock(&self.cameras).iter_mut().for_each(Camera::reframe);
+                    observations
+                });
                 matrix(py, observations, <$sim as Sim>::OBS_LEN)
+            }
+
+            /// Every environment's robot now, drawn on the CPU in parallel: RGB `uint8
+            /// [N, height, width, 3]`.
+            fn render<'py>(
+                &self,
+                py: Python<'py>,
+                width: u32,
+                height: u32,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let pool = pools::pool(self.threads)?;
+                let frames: PyResult<Vec<Vec<u8>>> = py.detach(|| {
+                    let envs = lock(&self.envs);
+                    let mut cameras = lock(&self.cameras);
+                    let (envs, cameras) = (&*envs, &mut *cameras);
+                    pool.install(|| {
+                        envs.envs()
+                            .zip(cameras.par_iter_mut())
+                            .map(|(env, camera)| camera.frame(env, &self.settings, width, height))
+                            .collect()
+                    })
+                });
+                let frames = frames?;
+                let n = frames.len();
+                image(py, frames.concat(), Some(n), width, height)
             }
 
             /// Steps every environment with its row of `actions` (`[N, m]`), or resets it if

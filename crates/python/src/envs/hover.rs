@@ -12,6 +12,8 @@ use kestrel_sim::helicopter::{
     FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig, HoverOutcome,
 };
 use kestrel_tasks::HoverConfig;
+use kestrel_tasks::hover::{hover_poses, hover_scene};
+use kestrel_tasks::scene::Scene;
 
 use super::Sim;
 use crate::convert;
@@ -94,6 +96,10 @@ impl Sim for HoverEnv {
         [vec![-1.0; 4], vec![1.0; 4]]
     }
 
+    fn control_hz(&self) -> f64 {
+        1.0 / self.config().control_period_s
+    }
+
     fn episode_steps(&self) -> usize {
         self.config().episode_steps as usize
     }
@@ -110,6 +116,14 @@ impl Sim for HoverEnv {
         ["aileron", "elevator", "rudder", "collective"]
             .map(String::from)
             .to_vec()
+    }
+
+    fn scene(&self, settings: &HoverSettings) -> Scene {
+        hover_scene(&settings.body)
+    }
+
+    fn poses(&self) -> Vec<[f32; 7]> {
+        hover_poses(self)
     }
 
     fn outcome_info<'py>(outcome: &HoverOutcome, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -10,6 +10,7 @@ mod classes;
 mod hover;
 mod quadruped;
 mod reference;
+mod render;
 mod stepper;
 mod vector;
 
@@ -22,6 +23,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use kestrel_sim::Env;
+use kestrel_tasks::scene::Scene;
 
 /// A kestrel environment as Python sees it.
 pub trait Sim: Env<Outcome: Send> + Send + Sized + 'static {
@@ -59,6 +61,9 @@ pub trait Sim: Env<Outcome: Send> + Send + Sized + 'static {
     /// Lower and upper bounds of every action entry.
     fn action_bounds(&self) -> [Vec<Self::Act>; 2];
 
+    /// Control steps per second of simulated time (a video's natural frame rate).
+    fn control_hz(&self) -> f64;
+
     /// Control steps of a whole episode.
     fn episode_steps(&self) -> usize;
 
@@ -67,6 +72,12 @@ pub trait Sim: Env<Outcome: Send> + Send + Sized + 'static {
 
     /// The names of the action's entries.
     fn action_names(&self) -> Vec<String>;
+
+    /// The replay scene of this environment's robot (no frames): what `render()` draws.
+    fn scene(&self, settings: &Self::Settings) -> Scene;
+
+    /// The pose of every body of [`Self::scene`] now.
+    fn poses(&self) -> Vec<[f32; 7]>;
 
     /// What a finished episode measured (Gymnasium's final `info`).
     fn outcome_info<'py>(outcome: &Self::Outcome, py: Python<'py>) -> PyResult<Bound<'py, PyDict>>;

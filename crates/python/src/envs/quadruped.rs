@@ -11,7 +11,10 @@ use kestrel_config::file::load;
 use kestrel_sim::quadruped::{
     EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedError, QuadrupedRobot,
 };
+use kestrel_sim::robot_file::RobotFile;
 use kestrel_tasks::GaitConfig;
+use kestrel_tasks::gait::{gait_poses, gait_scene};
+use kestrel_tasks::scene::Scene;
 
 use super::Sim;
 use crate::convert;
@@ -32,7 +35,7 @@ const ORIENTATION: std::ops::Range<usize> = 24..28;
 fn robot_error(e: QuadrupedError) -> PyErr {
     match e {
         QuadrupedError::Config(e) => value_error(e.within("env")),
-        other => value_error(format!("{other} (key `robot.urdf`)")),
+        other => value_error(format!("{other} (key `robot.urdf` or `robot.mjcf`)")),
     }
 }
 
@@ -51,7 +54,7 @@ impl Sim for QuadrupedEnv {
         let (base, config_urdf) = match config {
             Some(path) => {
                 let (c, _) = load::<GaitConfig>(&path, &[]).map_err(value_error)?;
-                (c.env, Some(c.robot.urdf))
+                (c.env, Some((c.robot.file(), c.robot.package_paths)))
             }
             None => (QuadrupedConfig::default(), None),
         };
@@ -63,8 +66,13 @@ impl Sim for QuadrupedEnv {
         config
             .validate()
             .map_err(|e| value_error(e.within("env")))?;
-        let robot = match urdf.or(config_urdf) {
-            Some(path) => QuadrupedRobot::load(&path, &config),
+        // A robot file given here is told apart by its root element (URDF or MJCF).
+        // The config's package paths are searched first for its `package://` meshes.
+        let given = urdf.map(|path| (RobotFile::detect(path), Vec::new()));
+        let robot = match given.or(config_urdf) {
+            Some((file, package_paths)) => {
+                QuadrupedRobot::load_file(&file, &config, &package_paths)
+            }
             None => QuadrupedRobot::aibo(&config),
         }
         .map_err(robot_error)?;
@@ -103,6 +111,10 @@ impl Sim for QuadrupedEnv {
         ]
     }
 
+    fn control_hz(&self) -> f64 {
+        1.0 / f64::from(self.config().control_dt())
+    }
+
     fn episode_steps(&self) -> usize {
         self.config().episode_steps()
     }
@@ -118,6 +130,14 @@ impl Sim for QuadrupedEnv {
 
     fn action_names(&self) -> Vec<String> {
         joint_names(self.robot())
+    }
+
+    fn scene(&self, _: &QuadrupedSettings) -> Scene {
+        gait_scene(self)
+    }
+
+    fn poses(&self) -> Vec<[f32; 7]> {
+        gait_poses(self)
     }
 
     fn outcome_info<'py>(m: &EpisodeMetrics, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

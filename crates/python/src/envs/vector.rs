@@ -59,6 +59,14 @@ impl<E: Sim> VecStepper<E> {
         &self.slots[0].env
     }
 
+    /// The environments, in order, for a parallel pass that only reads them.
+    pub fn envs(&self) -> impl IndexedParallelIterator<Item = &E>
+    where
+        E: Sync,
+    {
+        self.slots.par_iter().map(|slot| &slot.env)
+    }
+
     /// Resets environment i with `seeds[i]`; observations `[N, OBS_LEN]`.
     pub fn reset(&mut self, seeds: &[u64]) -> Vec<E::Obs> {
         let rows: Vec<Vec<E::Obs>> = self

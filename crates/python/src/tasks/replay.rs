@@ -14,6 +14,7 @@ use kestrel_sim::quadruped::{
     EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedError, QuadrupedObservation,
     QuadrupedRobot,
 };
+use kestrel_sim::robot_file::RobotFormat;
 use kestrel_sim::terrain::TerrainConfig;
 use kestrel_tasks::gait::GaitObjective;
 use pyo3::PyResult;
@@ -135,6 +136,10 @@ pub struct JointServo {
     pub kp: f32,
     /// PD velocity gain, N m s/rad.
     pub kd: f32,
+    /// Rotor armature on the joint, kg m^2.
+    pub armature: f32,
+    /// Dry joint friction (MuJoCo's `frictionloss`), N m.
+    pub friction_nm: f32,
 }
 
 /// A foot as kestrel's contact model has it: a sphere on the foot link.
@@ -149,8 +154,11 @@ pub struct Foot {
 /// Everything a replay of the gait task's episodes in another engine needs.
 #[derive(Serialize)]
 pub struct ReplaySetup {
-    /// The robot's URDF, as kestrel loaded it.
-    pub urdf: PathBuf,
+    /// The robot's file, as kestrel loaded it.
+    pub robot_file: PathBuf,
+    /// Its format: `urdf`, or `mjcf` (whose own free joint is the floating base, and whose
+    /// own actuators the replay replaces by the servo model).
+    pub robot_format: RobotFormat,
     /// The 12 leg servos, legs in front-left, front-right, rear-left, rear-right order, three
     /// joints each from the body outwards: the order of the targets.
     pub servos: Vec<JointServo>,
@@ -158,8 +166,6 @@ pub struct ReplaySetup {
     pub servo_line: bool,
     /// The servos track the targets' rate as a velocity reference (see `QuadrupedEnv`).
     pub velocity_feedforward: bool,
-    /// Rotor armature on every leg joint, kg m^2.
-    pub armature: f32,
     /// Physics time step, s.
     pub dt: f32,
     /// Physics steps per control step.
@@ -207,6 +213,8 @@ pub fn replay_setup(objective: &GaitObjective) -> ReplaySetup {
             limits_rad: s.limits,
             kp: s.kp,
             kd: s.kd,
+            armature: s.armature,
+            friction_nm: s.friction,
         })
         .collect();
     let feet = legs
@@ -217,14 +225,14 @@ pub fn replay_setup(objective: &GaitObjective) -> ReplaySetup {
             radius_m: leg.foot_radius,
         })
         .collect();
-    let urdf = model.source.clone();
+    let file = model.source.clone();
     let frame = legs.frame;
     ReplaySetup {
-        urdf: urdf.canonicalize().unwrap_or(urdf),
+        robot_file: file.canonicalize().unwrap_or(file),
+        robot_format: model.format,
         servos,
         servo_line: config.servo.enabled,
         velocity_feedforward: config.servo.velocity_feedforward,
-        armature: config.armature,
         dt: config.dt,
         control_substeps: config.control_substeps,
         control_dt: config.control_dt(),

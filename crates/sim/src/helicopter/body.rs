@@ -67,8 +67,9 @@ pub struct HelicopterBody {
 }
 
 /// The project's own airframe (`assets/helicopter.urdf`), built into the library so the
-/// environment works without any file at hand.
-pub const BUNDLED_URDF: &str = include_str!("../../../../assets/helicopter.urdf");
+/// environment works without any file at hand. Read through the crate's `assets`, a symlink to
+/// the repository's `assets/`, so that the packaged crate carries the file.
+pub const BUNDLED_URDF: &str = include_str!("../../assets/helicopter.urdf");
 
 impl HelicopterBody {
     /// Loads and merges the URDF at `path`.

@@ -6,7 +6,7 @@ use rapier3d::math::Real;
 use serde::{Deserialize, Serialize};
 
 use crate::terrain::TerrainConfig;
-use crate::urdf::ForwardAxis;
+use crate::urdf::{ForwardAxis, LoadOptions};
 
 /// The servo model. Values left out come from the URDF (`<limit effort velocity>`,
 /// `<dynamics damping>`); set them to override placeholder values in third-party files.
@@ -206,6 +206,16 @@ impl Default for QuadrupedConfig {
 }
 
 impl QuadrupedConfig {
+    /// The URDF loader's options under this config, mesh packages looked for first in
+    /// `package_paths` (the gait config's `robot.package_paths`).
+    pub fn load_options(&self, package_paths: &[std::path::PathBuf]) -> LoadOptions {
+        LoadOptions {
+            repair: self.repair,
+            recompute_inertia: self.recompute_inertia,
+            package_paths: package_paths.to_vec(),
+        }
+    }
+
     /// Check every value; the error names the key.
     pub fn validate(&self) -> Result<(), KeyError> {
         positive("dt", self.dt)?;

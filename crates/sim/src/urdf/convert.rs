@@ -1,7 +1,7 @@
 //! urdf-rs structures -> [`RobotModel`], with every check and repair the loader makes.
 //!
 //! In stages, one module each: the tree the joints form ([`tree`]) and the joints' own values
-//! ([`joints`]); each link's collision shapes ([`shapes`]) and its `<inertial>` as written
+//! ([`joints`]); each link's collision shapes ([`shapes`], meshes read by [`meshes`]) and its `<inertial>` as written
 //! ([`mass`]); massless leaf links folded into their parents ([`fold`]); and mass and inertia
 //! judged per rigid body, the links joined by fixed joints, since that is what is simulated
 //! ([`bodies`]).
@@ -10,6 +10,7 @@ mod bodies;
 mod fold;
 mod joints;
 mod mass;
+mod meshes;
 mod shapes;
 mod tree;
 
@@ -19,6 +20,7 @@ use rapier3d::math::Real;
 use rapier3d_urdf::urdf_rs;
 
 use super::model::{Joint, Link, RobotModel, Shape};
+use super::packages::PackageSearch;
 use super::{LoadOptions, UrdfError};
 use mass::WrittenMass;
 
@@ -31,6 +33,8 @@ struct Ctx<'a> {
     /// Warnings about each link, kept apart so they come out in link order whichever stage
     /// noticed them.
     link_warnings: Vec<Vec<String>>,
+    /// The `<mesh>` files, found and read once each.
+    meshes: meshes::MeshFiles,
 }
 
 impl Ctx<'_> {
@@ -96,6 +100,7 @@ pub(crate) fn convert(
         options,
         warnings: Vec::new(),
         link_warnings: vec![Vec::new(); robot.links.len()],
+        meshes: meshes::MeshFiles::new(PackageSearch::from_env(file, &options.package_paths)),
     };
     if robot.links.is_empty() {
         return Err(UrdfError::NoLinks {
@@ -125,6 +130,8 @@ pub(crate) fn convert(
         joints,
         root,
         warnings: ctx.into_warnings(),
+        timestep: None,
+        format: crate::robot_file::RobotFormat::Urdf,
     };
     require_mass(file, model.mass())?;
     Ok(model)

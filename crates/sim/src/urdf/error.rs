@@ -6,7 +6,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum UrdfError {
     /// The file could not be read.
-    #[error("{file}: cannot read the URDF: {source}")]
+    #[error("{file}: cannot read the robot file: {source}")]
     Io {
         /// The file.
         file: PathBuf,
@@ -16,6 +16,14 @@ pub enum UrdfError {
     /// The XML could not be parsed as URDF.
     #[error("{file}: not a valid URDF document: {message}")]
     Parse {
+        /// The file.
+        file: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// The XML could not be parsed as MJCF.
+    #[error("{file}: not a valid MJCF document: {message}")]
+    Mjcf {
         /// The file.
         file: PathBuf,
         /// What the parser said.

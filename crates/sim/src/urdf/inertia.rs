@@ -6,14 +6,14 @@ use rapier3d::prelude::MassProperties;
 
 use super::model::{Geometry, Inertial, Shape};
 
-/// A rapier shape for a URDF primitive, and the extra rotation that makes parry's
+/// A rapier shape for a URDF collision geometry, and the extra rotation that makes parry's
 /// y-aligned cylinders and capsules z-aligned as URDF wants.
 pub(crate) fn shared_shape(g: &Geometry) -> (SharedShape, Pose) {
     let z_up = Pose::from_rotation(Rotation::from_axis_angle(
         Vector::X,
         std::f32::consts::FRAC_PI_2,
     ));
-    match *g {
+    match g {
         Geometry::Box { half_extents } => (
             SharedShape::cuboid(half_extents.x, half_extents.y, half_extents.z),
             Pose::IDENTITY,
@@ -21,12 +21,16 @@ pub(crate) fn shared_shape(g: &Geometry) -> (SharedShape, Pose) {
         Geometry::Cylinder {
             radius,
             half_length,
-        } => (SharedShape::cylinder(half_length, radius), z_up),
+        } => (SharedShape::cylinder(*half_length, *radius), z_up),
         Geometry::Capsule {
             radius,
             half_length,
-        } => (SharedShape::capsule_z(half_length, radius), Pose::IDENTITY),
-        Geometry::Sphere { radius } => (SharedShape::ball(radius), Pose::IDENTITY),
+        } => (
+            SharedShape::capsule_z(*half_length, *radius),
+            Pose::IDENTITY,
+        ),
+        Geometry::Sphere { radius } => (SharedShape::ball(*radius), Pose::IDENTITY),
+        Geometry::ConvexHull { hull } => (SharedShape(hull.clone()), Pose::IDENTITY),
     }
 }
 

@@ -2,11 +2,15 @@
 //! with the tree checked. Everything downstream (leg discovery, the rapier build, the
 //! report) reads this, never the raw urdf-rs structures.
 
+use std::sync::Arc;
+
 use rapier3d::glamx::EulerRot;
 use rapier3d::math::{Matrix, Pose, Real, Rotation, Vector};
+use rapier3d::parry::shape::ConvexPolyhedron;
 
-/// A collision primitive. URDF cylinders and capsules are along their local z axis.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A collision shape: a primitive, or the convex hull of a mesh. URDF cylinders and capsules
+/// are along their local z axis.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
     /// A box with the given half extents.
     Box {
@@ -32,11 +36,18 @@ pub enum Geometry {
         /// Radius.
         radius: Real,
     },
+    /// The convex hull of one mesh of a `<mesh>` file, scaled as the URDF says, in the
+    /// file's own frame (shared: a mesh used by many links is held once).
+    ConvexHull {
+        /// The hull.
+        hull: Arc<ConvexPolyhedron>,
+    },
 }
 
 impl Geometry {
     /// Candidate extreme points of the shape in its own frame (used to find a foot tip
-    /// and to size fallback shapes): centre, and the ends of each principal axis.
+    /// and to size fallback shapes): centre, and the ends of each principal axis; a hull's
+    /// vertices.
     pub fn extreme_points(&self) -> Vec<Vector> {
         let axes = |h: Vector| {
             vec![
@@ -49,23 +60,24 @@ impl Geometry {
                 Vector::new(0.0, 0.0, -h.z),
             ]
         };
-        match *self {
-            Geometry::Box { half_extents } => axes(half_extents),
+        match self {
+            Geometry::Box { half_extents } => axes(*half_extents),
             Geometry::Cylinder {
                 radius,
                 half_length,
-            } => axes(Vector::new(radius, radius, half_length)),
+            } => axes(Vector::new(*radius, *radius, *half_length)),
             Geometry::Capsule {
                 radius,
                 half_length,
-            } => axes(Vector::new(radius, radius, half_length + radius)),
-            Geometry::Sphere { radius } => axes(Vector::splat(radius)),
+            } => axes(Vector::new(*radius, *radius, half_length + radius)),
+            Geometry::Sphere { radius } => axes(Vector::splat(*radius)),
+            Geometry::ConvexHull { hull } => hull.points().to_vec(),
         }
     }
 }
 
 /// A collision shape placed in its link's frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
     /// The primitive.
     pub geometry: Geometry,
@@ -95,9 +107,9 @@ pub struct Link {
     /// Also `None` for a zero mass written with an inertia, where the loader made the link
     /// massless (folded into its parent, or fixed into a body that has mass).
     pub inertial: Option<Inertial>,
-    /// The primitive collision shapes (meshes are not loaded; see `mesh_collisions`).
+    /// The collision shapes: primitives, and the convex hulls of the meshes that were found.
     pub shapes: Vec<Shape>,
-    /// Number of `<collision>` meshes that were skipped.
+    /// Number of `<collision>` meshes that were skipped (file missing, unreadable or flat).
     pub mesh_collisions: usize,
 }
 
@@ -152,8 +164,26 @@ pub struct Joint {
     pub velocity: Real,
     /// `<dynamics damping>`, N m s/rad.
     pub damping: Real,
-    /// `<dynamics friction>`, N m.
+    /// `<dynamics friction>` (MJCF `frictionloss`): dry friction, N m.
     pub friction: Real,
+    /// Rotor inertia the file gives the joint (MJCF `armature`), kg m^2; `None` (URDF has no
+    /// such element): the config's `armature`.
+    pub armature: Option<Real>,
+    /// The file's position servo on the joint (an MJCF position actuator's `kp` and `kv`);
+    /// `None`: the config's gains (by default derived from the robot).
+    pub position_gains: Option<PositionGains>,
+    /// The joint's angle in the file's standing posture (the MJCF `home` keyframe, else its
+    /// first); `None` where the file gives none.
+    pub home: Option<Real>,
+}
+
+/// A position servo's gains as the robot file writes them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionGains {
+    /// Position gain, N m/rad.
+    pub kp: Real,
+    /// Velocity gain, N m s/rad.
+    pub kd: Real,
 }
 
 /// A loaded, validated robot.
@@ -171,6 +201,10 @@ pub struct RobotModel {
     pub root: usize,
     /// What the loader noticed, fixed or fell back on.
     pub warnings: Vec<String>,
+    /// The physics time step the file asks for (MJCF `<option timestep>`), s.
+    pub timestep: Option<Real>,
+    /// The format of the file it came from.
+    pub format: crate::robot_file::RobotFormat,
 }
 
 impl RobotModel {

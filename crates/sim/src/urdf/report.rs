@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{ForwardAxis, LoadOptions, RobotModel, UrdfError, find_legs};
+use super::{ForwardAxis, Geometry, LoadOptions, RobotModel, UrdfError, find_legs};
 
 /// One leg, by URDF names.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -26,6 +26,10 @@ pub struct RobotReport {
     pub joints: usize,
     /// Total mass, kg.
     pub mass_kg: f64,
+    /// Collision shapes read from mesh files (one convex hull per mesh in a file).
+    pub mesh_hulls: usize,
+    /// `<collision>` meshes not loaded (missing, in a format not read, or flat): each warned.
+    pub meshes_not_loaded: usize,
     /// The legs found (empty if the robot is not a quadruped).
     pub legs: Vec<LegReport>,
     /// Everything the loader warned about, including why no legs were found.
@@ -60,6 +64,13 @@ impl RobotReport {
             links: model.links.len(),
             joints: model.joints.len(),
             mass_kg: f64::from(model.mass()),
+            mesh_hulls: model
+                .links
+                .iter()
+                .flat_map(|l| &l.shapes)
+                .filter(|s| matches!(s.geometry, Geometry::ConvexHull { .. }))
+                .count(),
+            meshes_not_loaded: model.links.iter().map(|l| l.mesh_collisions).sum(),
             legs,
             warnings,
         }
@@ -73,6 +84,11 @@ impl std::fmt::Display for RobotReport {
             f,
             "  {} links, {} joints, {:.3} kg",
             self.links, self.joints, self.mass_kg
+        )?;
+        writeln!(
+            f,
+            "  collision meshes: {} hulls loaded, {} not loaded",
+            self.mesh_hulls, self.meshes_not_loaded
         )?;
         writeln!(f, "  legs: {}", self.legs.len())?;
         for leg in &self.legs {

@@ -1,7 +1,9 @@
 //! kestrel-sim's integration tests, one module per concern, in one test binary.
 
+mod mjcf;
 mod quadruped_env;
 mod urdf_corpus;
 mod urdf_idioms;
+mod urdf_meshes;
 mod urdf_mutations;
 mod urdf_validation;

@@ -94,7 +94,7 @@ fn nan_targets_do_not_panic_and_huge_gains_end_as_failures() {
     let m = run_episode(&mut e, 0, |obs| {
         let mut a = [0.0; 12];
         for (i, v) in a.iter_mut().enumerate() {
-            *v = if (obs.time * 50.0) as usize % 2 == 0 {
+            *v = if ((obs.time * 50.0) as usize).is_multiple_of(2) {
                 1.0
             } else {
                 -1.0
@@ -301,4 +301,23 @@ fn velocity_feedforward_tracks_a_moving_target_closer() {
         "{tracking} rad vs {position_only} rad"
     );
     assert!(tracking_saturation <= position_only_saturation);
+}
+
+#[test]
+fn standing_still_costs_almost_no_work_and_walks_nowhere_on_its_heading() {
+    let mut e = env(QuadrupedConfig {
+        episode_s: 2.0,
+        ..Default::default()
+    });
+    let mass = e.robot().model.mass();
+    let settle = run_episode(&mut e, 1, |_| [0.0; 12]);
+    // Holding a posture the servos push against gravity but barely move: under a
+    // millimetre's lift of work per second.
+    assert!(
+        settle.positive_work_j < mass * 9.81 * 0.001 * 2.0,
+        "{settle:?}"
+    );
+    assert!(settle.heading_distance_m.abs() < 0.02, "{settle:?}");
+    assert!(settle.sideways_m.abs() < 0.02, "{settle:?}");
+    assert!(settle.heading_change_rad.abs() < 0.02, "{settle:?}");
 }

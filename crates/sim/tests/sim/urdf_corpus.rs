@@ -372,6 +372,7 @@ fn loaded_sections(files: &[String]) -> Sections {
             let options = LoadOptions {
                 repair: false,
                 recompute_inertia,
+                ..Default::default()
             };
             let model = urdf::load(file, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
             let name = std::path::Path::new(file)

@@ -105,6 +105,7 @@ fn assert_mutations_never_panic(paths: &[String]) -> [usize; 2] {
                 let options = LoadOptions {
                     repair,
                     recompute_inertia: repair,
+                    ..Default::default()
                 };
                 match std::panic::catch_unwind(|| loads_and_steps(path, &m, &options)) {
                     Ok(loaded) => outcomes[loaded as usize] += 1,
@@ -133,12 +134,12 @@ fn loads_and_steps(path: &str, text: &str, options: &LoadOptions) -> bool {
         let mut config = QuadrupedConfig::default();
         config.servo.effort_nm = Some(1.0);
         config.servo.velocity_rad_s = Some(6.0);
-        if let Ok(robot) = QuadrupedRobot::from_model(model, &config) {
-            if let Ok(mut env) = QuadrupedEnv::new(robot, config) {
-                env.reset(1);
-                for _ in 0..5 {
-                    env.step(&[0.1; 12]);
-                }
+        if let Ok(robot) = QuadrupedRobot::from_model(model, &config)
+            && let Ok(mut env) = QuadrupedEnv::new(robot, config)
+        {
+            env.reset(1);
+            for _ in 0..5 {
+                env.step(&[0.1; 12]);
             }
         }
     }

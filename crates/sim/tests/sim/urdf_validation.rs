@@ -29,6 +29,7 @@ fn load(text: &str, repair: bool) -> Result<urdf::RobotModel, UrdfError> {
         &LoadOptions {
             repair,
             recompute_inertia: false,
+            ..Default::default()
         },
     )
 }

@@ -1,22 +1,31 @@
 //! The gait task: Kohl & Stone's 12-parameter trot on a URDF quadruped, scored by forward
-//! speed; held-out metrics (speed, falls, foot slip, tilt, servo saturation) and a
-//! robustness sweep over simulator settings.
+//! speed or by how closely it holds a commanded velocity; held-out metrics (speed, falls,
+//! foot slip, tilt, servo saturation, cost of transport, heading drift) and a robustness
+//! sweep over simulator settings.
 
 mod config;
 mod objective;
+mod playback;
 mod score;
+mod velocity;
 mod watch;
 
 pub use config::{
     GaitConfig, GaitEvalSection, GaitObjectiveSection, GaitPolicySection, GaitRobotSection,
+    ObjectiveKind,
 };
 pub use objective::{GaitEpisode, GaitObjective, metric, servo_demand};
-pub use score::{GaitEvaluation, GaitScore, RobotSize, RobustnessRow, robustness_settings};
-pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_samples};
+pub use playback::{GaitPlayback, PlaybackPolicy, joint_names, playback};
+pub use score::{GaitEvaluation, GaitScore, RobotSize, RobustnessRow, Travel, robustness_settings};
+pub use velocity::{
+    Command, Commanded, CommandedSpeed, GRAVITY_M_S2, VelocityWeights, cost_of_transport,
+    velocity_score,
+};
+pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_poses, gait_samples, gait_scene};
 
 use kestrel_config::ConfigFile;
 use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig};
-use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus};
+use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus, GaitParams};
 use kestrel_sim::quadruped::{QuadrupedError, QuadrupedRobot};
 
 use crate::params::with_initial;
@@ -37,10 +46,10 @@ pub struct GaitTask {
 
 impl GaitTask {
     /// The task for `config` walking `robot` (loaded already, e.g. the bundled Aibo);
-    /// `config.robot.urdf` is not read.
+    /// `config.robot` is not read.
     pub fn with_robot(config: GaitConfig, robot: QuadrupedRobot) -> Result<Self, TaskError> {
         config.validate()?;
-        let space = space_for(&robot)?;
+        let space = space_for(&robot, config.robot.key())?;
         // The default gait, overridden by `[initial]`, clamped into the search bounds.
         let initial = with_initial(&GAIT_PARAM_NAMES, &default_gait(&robot), &config.initial)
             .iter()
@@ -111,14 +120,20 @@ impl GaitTask {
         params: &[f64],
         seeds: &[u64],
     ) -> Result<GaitScore, EvaluatorError> {
-        // The hip height the gait asks for: the mean of its front and rear body heights.
-        let hip_height = 0.5 * (params[8] + params[9]);
-        let leg_length = f64::from(self.robot().legs.leg_length());
         Ok(GaitScore::of(
             &evaluator.evaluate(objective, params, seeds)?,
-            leg_length,
-            hip_height,
+            &self.robot_size(params),
+            objective.commanded(params).as_ref(),
         ))
+    }
+
+    /// The robot's size, with the hip height the gait `params` ask for.
+    pub fn robot_size(&self, params: &[f64]) -> RobotSize {
+        RobotSize {
+            mass_kg: f64::from(self.robot().model.mass()),
+            leg_length_m: f64::from(self.robot().legs.leg_length()),
+            hip_height_m: gait_point(params).hip_height_m(),
+        }
     }
 
     /// The final gait's speed and falls in each setting of the robustness sweep.
@@ -142,24 +157,32 @@ impl GaitTask {
     }
 }
 
-/// `robot`'s default gait: a deliberately poor trot (short quick steps) scaled to its legs.
+/// `robot`'s default gait: a deliberately poor trot (short quick steps) scaled to its legs,
+/// standing as the robot file's standing posture (an MJCF `home` keyframe) where it gives one
+/// for every leg joint.
 pub fn default_gait(robot: &QuadrupedRobot) -> Vec<f64> {
-    GaitLocus::default_for(&robot.legs)
-        .to_array()
-        .iter()
-        .map(|&v| f64::from(v))
-        .collect()
+    let locus = match robot.standing_posture() {
+        Some(stance) => GaitLocus::default_from_stance(&robot.legs, &stance),
+        None => GaitLocus::default_for(&robot.legs),
+    };
+    locus.to_array().iter().map(|&v| f64::from(v)).collect()
+}
+
+/// A gait search point by name: the task's points are the space's 12 values (each caller's
+/// input was checked against [`Task::space`] where it was read).
+fn gait_point(params: &[f64]) -> GaitParams<f64> {
+    GaitParams::from_slice(params).expect("a gait search point holds the 12 gait parameters")
 }
 
 /// The search space for `robot`'s legs: scales and bounds in proportion to their length.
-fn space_for(robot: &QuadrupedRobot) -> Result<ParamSpace, TaskError> {
+fn space_for(robot: &QuadrupedRobot, key: &'static str) -> Result<ParamSpace, TaskError> {
     let leg = robot.legs.leg_length();
     let (lo, hi) = GaitLocus::bounds_for(&robot.legs);
     let widen = |a: [f32; 12]| a.iter().map(|&v| f64::from(v)).collect::<Vec<_>>();
     ParamSpace::new(GaitLocus::search_scale(f64::from(leg)).to_vec())
         .and_then(|s| s.with_bounds(widen(lo), widen(hi)))
         .map_err(|e| TaskError::Robot {
-            key: "robot.urdf",
+            key,
             source: format!("the legs give no usable gait search space: {e}").into(),
         })
 }
@@ -173,13 +196,15 @@ impl Task for GaitTask {
 
     fn new(config: GaitConfig) -> Result<Self, TaskError> {
         config.validate()?;
-        let robot = QuadrupedRobot::load(&config.robot.urdf, &config.env).map_err(|e| match e {
-            QuadrupedError::Config(e) => TaskError::Config(e.within("env")),
-            other => TaskError::Robot {
-                key: "robot.urdf",
-                source: Box::new(other),
-            },
-        })?;
+        let file = config.robot.file();
+        let robot = QuadrupedRobot::load_file(&file, &config.env, &config.robot.package_paths)
+            .map_err(|e| match e {
+                QuadrupedError::Config(e) => TaskError::Config(e.within("env")),
+                other => TaskError::Robot {
+                    key: config.robot.key(),
+                    source: Box::new(other),
+                },
+            })?;
         Self::with_robot(config, robot)
     }
 
@@ -245,11 +270,7 @@ impl Task for GaitTask {
         } else {
             self.robustness(evaluator, theta, sweep_seeds)?
         };
-        let robot = RobotSize {
-            mass_kg: f64::from(self.robot().model.mass()),
-            leg_length_m: f64::from(self.robot().legs.leg_length()),
-            hip_height_m: 0.5 * (theta[8] + theta[9]),
-        };
+        let robot = self.robot_size(theta);
         let length = self.config.env.episode_s;
         Ok(GaitEvaluation::new(
             &before,
@@ -266,7 +287,9 @@ impl Task for GaitTask {
         match self.held_out.episode(params, seed, &mut recorder) {
             GaitEpisode::Ran(metrics, _) => {
                 let robot = self.robot();
-                Ok(recorder.finish(&robot.model.name, &robot.legs, metrics))
+                let mut watched = recorder.finish(&robot.model.name, &robot.legs, metrics);
+                watched.commanded = self.held_out.commanded(params);
+                Ok(watched)
             }
             GaitEpisode::Invalid(e) => Err(TaskError::InvalidParams {
                 task: "gait",
@@ -375,8 +398,9 @@ mod tests {
     #[test]
     fn an_invalid_gait_is_refused_by_watch_and_scored_as_a_fall() {
         let t = short_task(0.1);
-        let mut params = t.default_params();
-        params[10] = -1.0; // a negative period
+        let mut gait = GaitParams::from_slice(&t.default_params()).unwrap();
+        gait.period = -1.0;
+        let params = gait.to_array();
         let err = t.watch(&params, 0).unwrap_err().to_string();
         assert!(err.contains("not a valid gait"), "{err}");
         let r = t.gait().rollout(&params, 0);
@@ -393,5 +417,37 @@ mod tests {
         assert_eq!(all.len(), 2 + robustness_settings(&t.config().env).len());
         assert!(std::ptr::addr_eq(all[0], t.objective()));
         assert_eq!(t.initial(), &t.default_params()[..]);
+    }
+
+    #[test]
+    fn the_gradient_study_skips_analytic_on_the_gait_saying_why() {
+        use kestrel_optim::study::{NOT_DIFFERENTIABLE, StudyConfig, run_study};
+        use kestrel_optim::{LocalEvaluator, Method, Seeding};
+        // Contacts switch on and off: the gait's return has no exact gradient in rapier.
+        let t = short_task(0.2);
+        assert!(t.objective().as_differentiable().is_none());
+        let config = StudyConfig {
+            estimators: vec![Method::Central, Method::Analytic],
+            seedings: vec![Seeding::Fixed],
+            min_rollouts: 24,
+            max_rollouts: 24,
+            budgets: 1,
+            repetitions: 2,
+            eps_grid: vec![0.1],
+            reference_episodes: 2,
+            ..StudyConfig::default()
+        };
+        let eval = LocalEvaluator::new(2).unwrap();
+        let report = run_study(&eval, t.objective(), t.space(), t.initial(), &config).unwrap();
+        assert_eq!(report.reference.estimator, Method::Central);
+        assert!(report.rows.iter().all(|r| r.estimator == Method::Central));
+        assert_eq!(report.skipped.len(), 1);
+        assert_eq!(
+            (
+                report.skipped[0].estimator,
+                report.skipped[0].reason.as_str()
+            ),
+            (Method::Analytic, NOT_DIFFERENTIABLE)
+        );
     }
 }

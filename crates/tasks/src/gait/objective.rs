@@ -1,4 +1,5 @@
-//! The gait search objective: a [`GaitLocus`] trotting the robot, scored by forward speed.
+//! The gait search objective: a [`GaitLocus`] trotting the robot, scored by forward speed
+//! or by how closely it holds a commanded velocity ([`velocity`](super::velocity)).
 
 use kestrel_optim::{Objective, Rollout, RolloutStatus};
 use kestrel_policies::gait::GaitError;
@@ -7,6 +8,7 @@ use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, Quad
 use kestrel_sim::{EnvPool, Observer, run_episode};
 
 use super::config::{GaitObjectiveSection, GaitPolicySection};
+use super::velocity::{Commanded, VelocityWeights, velocity_score};
 
 /// Slots of a gait rollout's [`Rollout::metrics`].
 pub mod metric {
@@ -22,6 +24,16 @@ pub mod metric {
     pub const DISTANCE_M: usize = 4;
     /// The gait's peak commanded joint speed over the servo's no-load speed.
     pub const SERVO_DEMAND: usize = 5;
+    /// Distance along the torso's own heading, m.
+    pub const HEADING_DISTANCE_M: usize = 6;
+    /// Displacement normal to the torso's heading (left positive), m.
+    pub const SIDEWAYS_M: usize = 7;
+    /// Heading change (counter-clockwise positive), rad.
+    pub const HEADING_CHANGE_RAD: usize = 8;
+    /// Positive mechanical work of the joint motors, J.
+    pub const POSITIVE_WORK_J: usize = 9;
+    /// Simulated time, s (shorter than the episode when it fell).
+    pub const TIME_S: usize = 10;
 }
 
 /// Target samples per period for [`servo_demand`].
@@ -147,15 +159,38 @@ impl GaitObjective {
         )
     }
 
+    /// The command for the gait `params` (`objective.kind = "velocity"`; a Froude number
+    /// becomes a speed at the gait's hip height), or `None` for the max-speed objective.
+    pub fn commanded(&self, params: &[f64]) -> Option<Commanded> {
+        let command = self.objective.command()?;
+        Some(command.for_hip_height(super::gait_point(params).hip_height_m()))
+    }
+
+    /// The velocity score's weights for this robot (`objective.scale_to_robot` applied).
+    pub fn velocity_weights(&self) -> VelocityWeights {
+        let o = &self.objective;
+        VelocityWeights {
+            yaw_rate_error_m: o.yaw_rate_error_weight_m
+                * o.length_scale(self.robot.legs.leg_length()),
+            cost_of_transport_m_s: o.cost_of_transport_penalty_m_s * self.speed_scale(),
+            mass_kg: f64::from(self.robot.model.mass()),
+        }
+    }
+
     /// The search's score of an episode: forward distance over the full episode time
-    /// (so a fall also loses the distance it did not walk), minus the fall, saturation and
-    /// slip penalties ([`GaitObjectiveSection`]).
-    pub fn episode_score(&self, episode: &GaitEpisode) -> f64 {
+    /// (so a fall also loses the distance it did not walk), or with a velocity `commanded`
+    /// how closely it held it ([`velocity_score`]), minus the fall, saturation and slip
+    /// penalties ([`GaitObjectiveSection`]).
+    pub fn episode_score(&self, episode: &GaitEpisode, commanded: Option<&Commanded>) -> f64 {
         let o = &self.objective;
         let k = self.speed_scale();
         match episode {
             GaitEpisode::Ran(m, demand) => {
-                let speed = f64::from(m.distance_m) / f64::from(self.env.episode_s);
+                let episode_s = f64::from(self.env.episode_s);
+                let speed = match commanded {
+                    None => f64::from(m.distance_m) / episode_s,
+                    Some(c) => velocity_score(m, episode_s, c, &self.velocity_weights()),
+                };
                 let fall = if m.fell { k * o.fall_penalty_m_s } else { 0.0 };
                 let saturated = (f64::from(m.saturation) - o.saturation_allowance).max(0.0);
                 let slipping = (f64::from(m.foot_slip_m_s) - k * o.slip_allowance_m_s).max(0.0);
@@ -176,9 +211,9 @@ impl GaitObjective {
         self.objective.speed_scale(self.robot.legs.leg_length())
     }
 
-    /// The episode as the search sees it.
-    pub fn rollout_of(&self, episode: &GaitEpisode) -> Rollout {
-        let episode_return = self.episode_score(episode);
+    /// The episode as the search sees it, scored for `commanded` ([`Self::commanded`]).
+    pub fn rollout_of(&self, episode: &GaitEpisode, commanded: Option<&Commanded>) -> Rollout {
+        let episode_return = self.episode_score(episode, commanded);
         let (m, demand) = match episode {
             GaitEpisode::Ran(m, demand) => (m, *demand),
             GaitEpisode::Invalid(_) => {
@@ -199,6 +234,11 @@ impl GaitObjective {
         metrics[metric::MAX_TILT_DEG] = f64::from(m.max_tilt_deg);
         metrics[metric::DISTANCE_M] = f64::from(m.distance_m);
         metrics[metric::SERVO_DEMAND] = f64::from(demand);
+        metrics[metric::HEADING_DISTANCE_M] = f64::from(m.heading_distance_m);
+        metrics[metric::SIDEWAYS_M] = f64::from(m.sideways_m);
+        metrics[metric::HEADING_CHANGE_RAD] = f64::from(m.heading_change_rad);
+        metrics[metric::POSITIVE_WORK_J] = f64::from(m.positive_work_j);
+        metrics[metric::TIME_S] = f64::from(m.time_s);
         Rollout::new(episode_return, status, m.steps as u64).with_metrics(metrics)
     }
 }
@@ -209,202 +249,10 @@ impl Objective for GaitObjective {
     }
 
     fn rollout(&self, params: &[f64], scenario_seed: u64) -> Rollout {
-        self.rollout_of(&self.episode(params, scenario_seed, &mut ()))
+        let episode = self.episode(params, scenario_seed, &mut ());
+        self.rollout_of(&episode, self.commanded(params).as_ref())
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use kestrel_optim::Objective;
-
-    fn objective(env: QuadrupedConfig, section: GaitObjectiveSection) -> GaitObjective {
-        let robot = QuadrupedRobot::aibo(&env).unwrap();
-        GaitObjective::new(robot, env, GaitPolicySection::default(), section)
-    }
-
-    fn ran(distance_m: f32, fell: bool, saturation: f32) -> GaitEpisode {
-        let m = EpisodeMetrics {
-            distance_m,
-            fell,
-            saturation,
-            foot_slip_m_s: 0.01,
-            ..Default::default()
-        };
-        GaitEpisode::Ran(m, 0.5)
-    }
-
-    #[test]
-    fn score_is_distance_over_the_full_episode_minus_penalties() {
-        let t = objective(
-            QuadrupedConfig::default(),
-            GaitObjectiveSection {
-                fall_penalty_m_s: 0.5,
-                saturation_penalty_m_s: 1.0,
-                saturation_allowance: 0.1,
-                slip_penalty: 2.0,
-                slip_allowance_m_s: 0.03,
-                servo_demand_penalty_m_s: 1.0,
-                servo_demand_allowance: 0.7,
-                search_episode_s: 3.0,
-                scale_to_robot: false,
-            },
-        );
-        let s = f64::from(t.env_config().episode_s);
-        // 8 s episodes: 2 m is 0.25 m/s, whether or not the episode ran to the end.
-        assert!((t.episode_score(&ran(2.0, false, 0.05)) - 2.0 / s).abs() < 1e-9);
-        assert!((t.episode_score(&ran(2.0, true, 0.05)) - (2.0 / s - 0.5)).abs() < 1e-9);
-        // Saturation counts only above the allowance.
-        let excess = f64::from(0.3f32) - 0.1;
-        assert!((t.episode_score(&ran(2.0, false, 0.3)) - (2.0 / s - excess)).abs() < 1e-9);
-        // So does slip: 0.01 m/s passes, 0.13 m/s costs 2 x 0.1.
-        let slipping = EpisodeMetrics {
-            distance_m: 2.0,
-            foot_slip_m_s: 0.13,
-            ..Default::default()
-        };
-        let slipping = GaitEpisode::Ran(slipping, 0.5);
-        let slip = 2.0 * (f64::from(0.13f32) - 0.03);
-        assert!((t.episode_score(&slipping) - (2.0 / s - slip)).abs() < 1e-9);
-        // And a demand on the servos beyond the allowance: 0.9 costs 1 x 0.2.
-        let demanding = GaitEpisode::Ran(
-            EpisodeMetrics {
-                distance_m: 2.0,
-                ..Default::default()
-            },
-            0.9,
-        );
-        let demand = f64::from(0.9f32) - 0.7;
-        assert!((t.episode_score(&demanding) - (2.0 / s - demand)).abs() < 1e-9);
-        let invalid = GaitEpisode::Invalid(t.controller(&[f64::NAN; 12]).unwrap_err());
-        assert_eq!(t.episode_score(&invalid), -0.5);
-        assert_eq!(t.rollout_of(&invalid).status, RolloutStatus::Terminated);
-    }
-
-    #[test]
-    fn the_default_objective_charges_saturation_and_slip_beyond_their_allowances() {
-        let t = objective(QuadrupedConfig::default(), GaitObjectiveSection::default());
-        let s = f64::from(t.env_config().episode_s);
-        // The bundled Aibo's legs are 0.1330 m long: its speeds are the ERS-210's x 1.011.
-        let k = t.speed_scale();
-        let expected = (f64::from(t.robot().legs.leg_length()) / 0.1301).sqrt();
-        assert!(
-            (k - expected).abs() < 1e-6 && (k - 1.011).abs() < 1e-3,
-            "{k}"
-        );
-        // Within the allowances (13% saturation, 0.035 m/s slip) a gait scores its speed.
-        assert!((t.episode_score(&ran(2.0, false, 0.12)) - 2.0 / s).abs() < 1e-9);
-        // Beyond them, 1 m/s per unit of saturation and 1 m/s per m/s of slip; a fall 0.5.
-        let saturated = k * (f64::from(0.9f32) - 0.13);
-        assert!((t.episode_score(&ran(2.0, false, 0.9)) - (2.0 / s - saturated)).abs() < 1e-9);
-        assert!((t.episode_score(&ran(2.0, true, 0.1)) - (2.0 / s - k * 0.5)).abs() < 1e-9);
-        let slipping = EpisodeMetrics {
-            distance_m: 2.0,
-            foot_slip_m_s: 0.15,
-            ..Default::default()
-        };
-        let slip = f64::from(0.15f32) - k * 0.035;
-        let score = t.episode_score(&GaitEpisode::Ran(slipping, 0.5));
-        assert!((score - (2.0 / s - slip)).abs() < 1e-9, "{score}");
-    }
-
-    #[test]
-    fn penalties_scale_with_the_robot_by_equal_froude_number() {
-        let env = QuadrupedConfig::default();
-        let industrial = format!(
-            "{}/../../assets/industrial_quadruped.urdf",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let robot = QuadrupedRobot::load(&industrial, &env).unwrap();
-        let legs = f64::from(robot.legs.leg_length());
-        let scaled = GaitObjective::new(
-            robot.clone(),
-            env.clone(),
-            GaitPolicySection::default(),
-            GaitObjectiveSection::default(),
-        );
-        assert!((scaled.speed_scale() - (legs / 0.1301).sqrt()).abs() < 1e-6);
-        assert!(
-            scaled.speed_scale() > 1.5,
-            "the industrial quadruped's legs are over twice the Aibo's"
-        );
-        let as_given = GaitObjective::new(
-            robot,
-            env,
-            GaitPolicySection::default(),
-            GaitObjectiveSection {
-                scale_to_robot: false,
-                ..Default::default()
-            },
-        );
-        assert_eq!(as_given.speed_scale(), 1.0);
-        let fallen = ran(0.0, true, 0.0);
-        assert!((as_given.episode_score(&fallen) + 0.5).abs() < 1e-9);
-        assert!((scaled.episode_score(&fallen) + 0.5 * scaled.speed_scale()).abs() < 1e-9);
-    }
-
-    #[test]
-    fn the_default_policy_holds_every_target_to_half_the_servo_speed() {
-        let env = QuadrupedConfig::default();
-        let limited = objective(env.clone(), GaitObjectiveSection::default());
-        let robot = QuadrupedRobot::aibo(&env).unwrap();
-        let free = GaitObjective::new(
-            robot,
-            env,
-            GaitPolicySection {
-                target_speed_fraction: 0.0,
-            },
-            GaitObjectiveSection::default(),
-        );
-        // A quick, long-strided trot asks several times the servos' no-load speed.
-        let mut fast = super::super::default_gait(limited.robot());
-        fast[6] = 0.08;
-        fast[10] = 0.16;
-        let demand = |t: &GaitObjective| servo_demand(&t.controller(&fast).unwrap(), t.robot());
-        assert!(demand(&free) > 2.0, "{}", demand(&free));
-        assert!(demand(&limited) <= 0.5 * 1.0001, "{}", demand(&limited));
-    }
-
-    #[test]
-    fn pooled_episodes_match_fresh_worlds_on_any_thread_count() {
-        let env = QuadrupedConfig {
-            episode_s: 1.5,
-            ..QuadrupedConfig::default()
-        };
-        let t = objective(env, GaitObjectiveSection::default());
-        // The default gait, and one crouched so low and so fast that it falls: a pooled world
-        // must come back clean from either.
-        let walk = super::super::default_gait(t.robot());
-        let mut stumble = walk.clone();
-        stumble[8] *= 0.3;
-        stumble[9] *= 0.3;
-        stumble[10] *= 0.4;
-        let jobs: Vec<(Vec<f64>, u64)> = (0..6)
-            .map(|i| (if i % 2 == 0 { &walk } else { &stumble }.clone(), i))
-            .collect();
-        let fresh: Vec<Rollout> = jobs
-            .iter()
-            .map(|(p, s)| t.rollout_of(&t.walk(&mut t.env(), p, *s, &mut ())))
-            .collect();
-        // The stumbling gait falls, and its episode stops at once instead of running on.
-        let full = t.env_config().episode_steps() as u64;
-        assert!(
-            fresh.iter().any(|r| r.status == RolloutStatus::Terminated
-                && r.steps > 0
-                && r.steps < full / 2),
-            "no episode fell early: {fresh:?}"
-        );
-        for threads in [1, 3] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            let pooled: Vec<Rollout> = pool.install(|| {
-                use rayon::prelude::*;
-                jobs.par_iter().map(|(p, s)| t.rollout(p, *s)).collect()
-            });
-            assert_eq!(pooled, fresh, "{threads} threads");
-        }
-        assert!(t.pool.idle() >= 1, "episodes ran on pooled worlds");
-    }
-}
+mod tests;

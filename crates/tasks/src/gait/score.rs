@@ -8,6 +8,7 @@ use kestrel_sim::quadruped::QuadrupedConfig;
 use serde::Serialize;
 
 use super::objective::metric;
+use super::velocity::{Commanded, GRAVITY_M_S2, cost_of_transport};
 
 /// The held-out metrics of one gait.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -31,15 +32,108 @@ pub struct GaitScore {
     /// Froude number v^2 / (g h), h the gait's hip height: equal Froude numbers are
     /// dynamically similar gaits.
     pub froude: f64,
+    /// The motion in the torso's own frame, and what it cost.
+    pub travel: Travel,
 }
 
-/// Gravity, m/s^2, for the Froude number.
-const GRAVITY_M_S2: f64 = 9.81;
+/// How a gait travelled in its own heading's frame, and its cost of transport: measured
+/// whatever the objective (the velocity objective scores them).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Travel {
+    /// Positive mechanical work of the joint motors over m g times the distance walked along
+    /// the heading, over all the episodes together (dimensionless).
+    pub cost_of_transport: f64,
+    /// Mean speed along the torso's own heading, m/s: the forward speed a command asks for.
+    pub heading_speed_m_s: f64,
+    /// Mean speed normal to the heading, left positive, m/s.
+    pub sideways_speed_m_s: f64,
+    /// Mean yaw rate, counter-clockwise positive, rad/s.
+    pub yaw_rate_rad_s: f64,
+    /// Heading change per metre walked (|change| summed over the episodes over their
+    /// distance along the heading), degrees per metre: 0 is straight.
+    pub heading_drift_deg_per_m: f64,
+    /// The command, when the objective is a velocity (`objective.kind = "velocity"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub commanded_speed_m_s: Option<f64>,
+    /// See `commanded_speed_m_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub commanded_yaw_rate_rad_s: Option<f64>,
+    /// Mean heading speed less the commanded speed, m/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_error_m_s: Option<f64>,
+}
+
+impl Travel {
+    /// The travel of held-out `rollouts` of a robot of `mass_kg`, `commanded` or not.
+    fn of(
+        rollouts: &[kestrel_optim::Rollout],
+        mass_kg: f64,
+        commanded: Option<&Commanded>,
+    ) -> Self {
+        let n = rollouts.len().max(1) as f64;
+        let sum = |slot: usize| rollouts.iter().map(|r| r.metrics[slot]).sum::<f64>();
+        let mean_rate = |slot: usize| {
+            rollouts
+                .iter()
+                .map(|r| r.metrics[slot] / r.metrics[metric::TIME_S].max(f64::MIN_POSITIVE))
+                .sum::<f64>()
+                / n
+        };
+        let distance = sum(metric::HEADING_DISTANCE_M);
+        let turned: f64 = rollouts
+            .iter()
+            .map(|r| r.metrics[metric::HEADING_CHANGE_RAD].abs())
+            .sum();
+        let heading_speed = mean_rate(metric::HEADING_DISTANCE_M);
+        Self {
+            cost_of_transport: cost_of_transport(sum(metric::POSITIVE_WORK_J), mass_kg, distance),
+            heading_speed_m_s: heading_speed,
+            sideways_speed_m_s: mean_rate(metric::SIDEWAYS_M),
+            yaw_rate_rad_s: mean_rate(metric::HEADING_CHANGE_RAD),
+            heading_drift_deg_per_m: if distance > 0.0 {
+                turned.to_degrees() / distance
+            } else {
+                f64::NAN
+            },
+            commanded_speed_m_s: commanded.map(|c| c.speed_m_s),
+            commanded_yaw_rate_rad_s: commanded.map(|c| c.yaw_rate_rad_s),
+            speed_error_m_s: commanded.map(|c| heading_speed - c.speed_m_s),
+        }
+    }
+}
+
+impl fmt::Display for Travel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "cost of transport {:.3}, heading speed {:.3} m/s, sideways {:+.4} m/s, yaw rate \
+             {:+.4} rad/s, heading drift {:.2} deg/m",
+            self.cost_of_transport,
+            self.heading_speed_m_s,
+            self.sideways_speed_m_s,
+            self.yaw_rate_rad_s,
+            self.heading_drift_deg_per_m
+        )?;
+        if let (Some(v), Some(w), Some(e)) = (
+            self.commanded_speed_m_s,
+            self.commanded_yaw_rate_rad_s,
+            self.speed_error_m_s,
+        ) {
+            write!(
+                f,
+                " (commanded {v:.3} m/s, {w:+.3} rad/s: speed error {e:+.4} m/s, {:+.1}%)",
+                100.0 * e / v
+            )?;
+        }
+        Ok(())
+    }
+}
 
 impl GaitScore {
-    /// The score of held-out rollouts of a gait with hip height `hip_height_m` on legs
-    /// `leg_length_m` long, reduced in seed order.
-    pub fn of(evaluation: &Evaluation, leg_length_m: f64, hip_height_m: f64) -> Self {
+    /// The score of held-out rollouts of a gait on a robot of `robot`'s size (its hip height
+    /// the gait's), reduced in seed order, with the velocity `commanded` if one was.
+    pub fn of(evaluation: &Evaluation, robot: &RobotSize, commanded: Option<&Commanded>) -> Self {
+        let (leg_length_m, hip_height_m) = (robot.leg_length_m, robot.hip_height_m);
         let rollouts = &evaluation.rollouts;
         let n = rollouts.len().max(1) as f64;
         let mean = |slot: usize| rollouts.iter().map(|r| r.metrics[slot]).sum::<f64>() / n;
@@ -63,6 +157,7 @@ impl GaitScore {
                 .fold(0.0, f64::max),
             speed_leg_lengths_per_s: speed / leg_length_m,
             froude: speed * speed / (GRAVITY_M_S2 * hip_height_m),
+            travel: Travel::of(rollouts, robot.mass_kg, commanded),
         }
     }
 }
@@ -72,7 +167,7 @@ impl fmt::Display for GaitScore {
         write!(
             f,
             "objective {}, speed {:.4} m/s, falls {}, foot slip {:.3} m/s, max tilt {:.1} deg, \
-             saturation {:.1}%, servo demand {:.2}, Froude {:.3}",
+             saturation {:.1}%, servo demand {:.2}, Froude {:.3}, {}",
             self.objective,
             self.speed_m_s,
             self.falls,
@@ -80,7 +175,8 @@ impl fmt::Display for GaitScore {
             self.max_tilt_deg,
             100.0 * self.saturation,
             self.servo_demand,
-            self.froude
+            self.froude,
+            self.travel
         )
     }
 }
@@ -170,6 +266,11 @@ pub struct GaitEvaluation {
     pub robust_falls: Option<u32>,
     /// Each setting of the sweep.
     pub robustness: Vec<RobustnessRow>,
+    /// How the final gait travelled in its own frame, its cost of transport, and the command.
+    #[serde(flatten)]
+    pub travel: Travel,
+    /// The initial gait's cost of transport.
+    pub initial_cost_of_transport: f64,
     /// The robot's size.
     pub robot: RobotSize,
 }
@@ -204,6 +305,8 @@ impl GaitEvaluation {
             robust_min_speed_m_s: sweep.iter().map(|r| r.speed_m_s).reduce(f64::min),
             robust_falls: (!sweep.is_empty()).then(|| sweep.iter().map(|r| r.falls).sum()),
             robustness: sweep,
+            travel: last.travel.clone(),
+            initial_cost_of_transport: initial.travel.cost_of_transport,
             robot,
         }
     }
@@ -235,6 +338,11 @@ impl fmt::Display for GaitEvaluation {
             self.max_tilt_deg,
             100.0 * self.saturation,
             self.servo_demand
+        )?;
+        write!(
+            f,
+            "\n  {} (initial cost of transport {:.3})",
+            self.travel, self.initial_cost_of_transport
         )?;
         for r in &self.robustness {
             write!(

@@ -7,13 +7,14 @@
 //! by default) stay within half their amplitude of it; the bumps themselves are not drawn.
 
 use kestrel_sim::quadruped::{
-    EpisodeMetrics, LEGS, QuadrupedEnv, QuadrupedObservation, walking_direction,
+    EpisodeMetrics, LEGS, QuadrupedEnv, QuadrupedObservation, heading_rad, walking_direction,
 };
 use kestrel_sim::urdf::Legs;
 use kestrel_sim::{Observer, Step};
 use rapier3d::math::{Pose, Real, Rotation, Vector};
 use serde::Serialize;
 
+use super::velocity::Commanded;
 use crate::scene::{Frame, Primitive, Scene, SceneBody, pose_array};
 
 /// One control step of a recorded gait episode.
@@ -76,6 +77,11 @@ pub struct GaitSample {
     pub distance_m: f32,
     /// Torso velocity along the initial walking direction, m/s.
     pub forward_speed_m_s: f32,
+    /// Torso velocity along its own heading now, m/s: what a velocity command asks for.
+    pub heading_speed_m_s: f32,
+    /// The torso's heading: its walking direction's angle from world +x, counter-clockwise
+    /// seen from above, degrees, unwrapped from the heading at the reset on.
+    pub heading_deg: f32,
     /// Torso roll and pitch, degrees.
     pub roll_pitch_deg: [f32; 2],
     /// Each foot point relative to the hip centre in the body frame (forward, left, up), m,
@@ -95,9 +101,21 @@ pub fn gait_samples(legs: &Legs, observations: &[QuadrupedObservation]) -> Vec<G
     let start = Vector::from_array(first.torso_position);
     let [qx, qy, qz, qw] = first.torso_orientation;
     let forward = walking_direction(Rotation::from_xyzw(qx, qy, qz, qw));
+    let rotation = |o: &QuadrupedObservation| {
+        let [qx, qy, qz, qw] = o.torso_orientation;
+        Rotation::from_xyzw(qx, qy, qz, qw)
+    };
+    let mut last_heading = heading_rad(rotation(first));
+    let mut heading = last_heading;
     observations
         .iter()
         .map(|o| {
+            let now = heading_rad(rotation(o));
+            let turned = now - last_heading;
+            // Unwrapped: the step's change is the short way round.
+            heading += (turned + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU)
+                - std::f32::consts::PI;
+            last_heading = now;
             let q = &o.joint_positions;
             let feet = std::array::from_fn(|l| {
                 legs.foot_in_body(l, [q[3 * l], q[3 * l + 1], q[3 * l + 2]])
@@ -109,6 +127,9 @@ pub fn gait_samples(legs: &Legs, observations: &[QuadrupedObservation]) -> Vec<G
                 position_m: o.torso_position,
                 distance_m: (p - start).dot(forward),
                 forward_speed_m_s: Vector::from_array(o.torso_linvel).dot(forward),
+                heading_speed_m_s: Vector::from_array(o.torso_linvel)
+                    .dot(walking_direction(rotation(o))),
+                heading_deg: heading.to_degrees(),
                 roll_pitch_deg: o.roll_pitch.map(Real::to_degrees),
                 feet_m: feet,
                 contacts: o.foot_contacts,
@@ -128,6 +149,8 @@ pub struct GaitWatched {
     pub scene: Scene,
     /// What the env measured.
     pub metrics: EpisodeMetrics,
+    /// The velocity the gait was commanded (`objective.kind = "velocity"`).
+    pub commanded: Option<Commanded>,
 }
 
 impl crate::Watched for GaitWatched {
@@ -219,19 +242,46 @@ impl Recorder {
         }
         let scene = Scene {
             title: format!("kestrel gait: {robot_name} (held-out episode)"),
-            ground_z: 0.0,
-            ground_half_width: 1.5,
-            grid_m: 0.1,
             bodies: self.bodies,
             frames,
+            ..ground()
         };
         GaitWatched {
             rows: self.rows,
             samples,
             scene,
             metrics,
+            commanded: None,
         }
     }
+}
+
+/// A scene with the gait's ground and nothing on it: a grid at z = 0 (see the module's
+/// comment) at 0.1 m spacing, about an Aibo's leg, so its steps over it show.
+fn ground() -> Scene {
+    Scene {
+        title: String::new(),
+        ground_z: 0.0,
+        ground_half_width: 1.5,
+        grid_m: 0.1,
+        bodies: Vec::new(),
+        frames: Vec::new(),
+    }
+}
+
+/// `env`'s robot as a scene with no frames yet: its bodies on the gait's ground, what the
+/// replay draws, to be posed by [`gait_poses`].
+pub fn gait_scene(env: &QuadrupedEnv) -> Scene {
+    Scene {
+        title: format!("kestrel gait: {}", env.robot().model.name),
+        bodies: scene_bodies(env),
+        ..ground()
+    }
+}
+
+/// The world poses of `env`'s bodies now, in [`gait_scene`]'s body order.
+pub fn gait_poses(env: &QuadrupedEnv) -> Vec<[f32; 7]> {
+    env.body_poses().iter().map(pose_array).collect()
 }
 
 /// The simulated bodies as the replay draws them: torso first, legs coloured by trot pair.

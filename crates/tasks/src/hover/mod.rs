@@ -14,7 +14,7 @@ mod wind;
 pub use config::{HoverConfig, HoverRobotSection};
 pub use objective::{HoverObjective, metric};
 pub use score::{HoverEvaluation, HoverScore};
-pub use watch::{HoverTrajectoryRow, HoverWatched};
+pub use watch::{HoverTrajectoryRow, HoverWatched, hover_poses, hover_scene};
 pub use wind::{WIND_SWEEP, WindRow, wind_settings};
 
 use kestrel_config::{ConfigFile, KeyError};
@@ -26,6 +26,51 @@ use crate::{EpisodeLength, Task, TaskError};
 
 /// The hover task, built from a [`HoverConfig`]: the search objective and one objective per
 /// wind of the held-out wind sweep.
+///
+/// # Capabilities beside [`Objective`]
+///
+/// Its objective ([`Task::objective`], or [`HoverTask::hover`] for the concrete
+/// [`HoverObjective`]) is an [`ExploringObjective`](kestrel_optim::ExploringObjective), for
+/// `lr-action`, and on the direct integrator (`env.integrator = "direct"`, the default) a
+/// [`Differentiable`](kestrel_optim::Differentiable) one: the exact gradient of a
+/// scenario's return, for the `analytic` estimator and for an optimiser of your own. A
+/// caller holding a `&dyn Objective` finds them at run time, as the search does:
+/// `as_exploring()` and `as_differentiable()` return `None` where the task has no such
+/// capability (the gait's contacts, the hover on the pipeline integrator).
+///
+/// ```
+/// use kestrel_optim::{Differentiable, Objective};
+/// use kestrel_tasks::{HoverConfig, HoverTask, Task};
+///
+/// let config: HoverConfig = toml::from_str(r#"
+///     task = "hover"
+///     [env]
+///     episode_steps = 50
+/// "#).unwrap();
+/// let task = HoverTask::new(config).unwrap();
+/// let exact: &dyn Differentiable = task
+///     .objective()
+///     .as_differentiable()
+///     .expect("the hover on the direct integrator has an exact gradient");
+/// let (theta, seed) = (task.initial(), task.held_out_seeds(1)[0]);
+/// let mut gradient = vec![0.0; exact.dim()];
+/// let rollout = exact.gradient(theta, seed, &mut gradient);
+///
+/// // The same episode as a rollout's, and a small step along the gradient raises its return.
+/// let plain = task.objective().rollout(theta, seed).episode_return;
+/// assert!((rollout.episode_return - plain).abs() <= 1e-6 * plain.abs());
+/// let norm = gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
+/// let step: Vec<f64> = theta.iter().zip(&gradient).map(|(t, g)| t + 1e-3 * g / norm).collect();
+/// assert!(task.objective().rollout(&step, seed).episode_return > plain);
+///
+/// // The pipeline integrator is not what the gradient differentiates: no capability.
+/// let pipeline: HoverConfig = toml::from_str(r#"
+///     task = "hover"
+///     [env]
+///     integrator = "pipeline"
+/// "#).unwrap();
+/// assert!(HoverTask::new(pipeline).unwrap().objective().as_differentiable().is_none());
+/// ```
 pub struct HoverTask {
     config: HoverConfig,
     space: ParamSpace,

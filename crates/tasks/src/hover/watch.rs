@@ -93,28 +93,49 @@ impl Observer<HoverEnv> for Recorder {
 impl Recorder {
     /// The recording of `body`'s episode.
     pub(crate) fn finish(self, body: &HelicopterBody) -> HoverWatched {
-        let shapes = body
-            .shapes
-            .iter()
-            .filter_map(|(shape, pose)| Primitive::from_shape(shape, &ned_to_display(pose)))
-            .collect();
-        let scene = Scene {
-            title: format!("kestrel hover: {} (held-out episode)", body.name),
-            ground_z: -3.0,
-            ground_half_width: 6.0,
-            grid_m: 1.0,
-            bodies: vec![SceneBody {
-                name: body.name.clone(),
-                shapes,
-                color: "#d9822b".into(),
-            }],
-            frames: self.frames,
-        };
+        let mut scene = hover_scene(body);
+        scene.title = format!("kestrel hover: {} (held-out episode)", body.name);
+        scene.frames = self.frames;
         HoverWatched {
             rows: self.rows,
             scene,
         }
     }
+}
+
+/// `body`'s scene with no frames yet: the airframe's shapes in the display frame and the
+/// ground 3 m below the hover point. What the replay draws, and the frames of
+/// [`hover_poses`] posed in it.
+pub fn hover_scene(body: &HelicopterBody) -> Scene {
+    let shapes = body
+        .shapes
+        .iter()
+        .filter_map(|(shape, pose)| Primitive::from_shape(shape, &ned_to_display(pose)))
+        .collect();
+    Scene {
+        title: format!("kestrel hover: {}", body.name),
+        ground_z: -3.0,
+        ground_half_width: 6.0,
+        grid_m: 1.0,
+        bodies: vec![SceneBody {
+            name: body.name.clone(),
+            shapes,
+            color: "#d9822b".into(),
+        }],
+        frames: Vec::new(),
+    }
+}
+
+/// The pose of the airframe in [`hover_scene`] for the env's current state.
+pub fn hover_poses(env: &HoverEnv) -> Vec<[f32; 7]> {
+    let s = env.state();
+    let p = s.position_error;
+    let q = s.attitude.quaternion();
+    let pose = Pose::from_parts(
+        Vector::new(p.x as f32, p.y as f32, p.z as f32),
+        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
+    );
+    vec![pose_array(&ned_to_display(&pose))]
 }
 
 fn trajectory_row(env: &HoverEnv, action: &HoverAction, reward: f64) -> HoverTrajectoryRow {
@@ -158,11 +179,6 @@ fn ned_to_display(pose: &Pose) -> Pose {
 fn frame(env: &HoverEnv, action: Option<&HoverAction>) -> Frame {
     let s = env.state();
     let p = s.position_error;
-    let q = s.attitude.quaternion();
-    let pose = Pose::from_parts(
-        Vector::new(p.x as f32, p.y as f32, p.z as f32),
-        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
-    );
     let caption = match action {
         Some(a) => format!(
             "position error {:.3} m   speed {:.2} m/s   aileron {:+.3}  elevator {:+.3}  \
@@ -178,7 +194,7 @@ fn frame(env: &HoverEnv, action: Option<&HoverAction>) -> Frame {
     };
     Frame {
         t: env.time_s(),
-        poses: vec![pose_array(&ned_to_display(&pose))],
+        poses: hover_poses(env),
         caption,
     }
 }

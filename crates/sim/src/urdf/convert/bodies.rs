@@ -77,7 +77,7 @@ impl<'a> Body<'a> {
             .iter()
             .flat_map(|&m| {
                 links[m].shapes.iter().map(move |s| Shape {
-                    geometry: s.geometry,
+                    geometry: s.geometry.clone(),
                     pose: pose[m] * s.pose,
                 })
             })
@@ -144,7 +144,7 @@ impl<'a> Body<'a> {
             self.shapes
                 .iter()
                 .map(|s| Shape {
-                    geometry: s.geometry,
+                    geometry: s.geometry.clone(),
                     pose: to_link * s.pose,
                 })
                 .collect()

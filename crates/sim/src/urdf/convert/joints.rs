@@ -42,6 +42,9 @@ pub(super) fn read_joint(
         velocity,
         damping,
         friction,
+        armature: None,
+        position_gains: None,
+        home: None,
     })
 }
 

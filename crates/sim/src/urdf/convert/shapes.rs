@@ -1,4 +1,5 @@
-//! A link's `<collision>` elements as primitive shapes.
+//! A link's `<collision>` elements as shapes: primitives, and meshes as convex hulls
+//! ([`meshes`](super::meshes)).
 
 use rapier3d::math::{Real, Vector};
 use rapier3d_urdf::urdf_rs;
@@ -6,8 +7,9 @@ use rapier3d_urdf::urdf_rs;
 use super::super::UrdfError;
 use super::super::model::{Geometry, Shape, pose_from};
 use super::Ctx;
+use super::meshes::MeshProblem;
 
-/// The primitive collision shapes of link `li` and the number of meshes skipped.
+/// The collision shapes of link `li` and the number of meshes skipped.
 pub(super) fn read_collisions(
     ctx: &mut Ctx,
     li: usize,
@@ -18,21 +20,55 @@ pub(super) fn read_collisions(
     for (ci, c) in l.collision.iter().enumerate() {
         let el = format!("link \"{}\" > collision[{ci}]", l.name);
         ctx.finite_pose(&format!("{el} > origin"), &c.origin)?;
-        if let urdf_rs::Geometry::Mesh { filename, .. } = &c.geometry {
-            meshes += 1;
-            ctx.warn_link(li, format!(
-                "{el}: mesh \"{filename}\" is not loaded (kestrel uses primitive shapes); the link's other shapes, or a fallback, stand in"
-            ));
+        let pose = pose_from(c.origin.xyz.0, c.origin.rpy.0);
+        if let urdf_rs::Geometry::Mesh { filename, scale } = &c.geometry {
+            let hulls = mesh_hulls(ctx, li, &el, filename, scale.map(|s| s.0))?;
+            meshes += usize::from(hulls.is_empty());
+            shapes.extend(hulls.into_iter().map(|geometry| Shape { geometry, pose }));
             continue;
         }
         if let Some(g) = geometry(ctx, li, &el, &c.geometry)? {
-            shapes.push(Shape {
-                geometry: g,
-                pose: pose_from(c.origin.xyz.0, c.origin.rpy.0),
-            });
+            shapes.push(Shape { geometry: g, pose });
         }
     }
     Ok((shapes, meshes))
+}
+
+/// The convex hulls of a `<mesh>`; none (with a warning) where the file is missing, is no
+/// mesh kestrel reads, or has no volume. A file that does not parse is refused, or (repair)
+/// skipped.
+fn mesh_hulls(
+    ctx: &mut Ctx,
+    li: usize,
+    element: &str,
+    filename: &str,
+    scale: Option<[f64; 3]>,
+) -> Result<Vec<Geometry>, UrdfError> {
+    let scale = scale.unwrap_or([1.0; 3]);
+    ctx.finite(&format!("{element} > geometry > mesh scale"), &scale)?;
+    let why = match ctx.meshes.hulls(filename, scale) {
+        Ok(hulls) => {
+            let hulls = hulls.into_iter().map(|hull| Geometry::ConvexHull { hull });
+            return Ok(hulls.collect());
+        }
+        Err(MeshProblem::Missing(why) | MeshProblem::Unusable(why)) => why,
+        Err(MeshProblem::Corrupt(why)) if !ctx.options.repair => {
+            return Err(ctx.invalid(
+                format!("{element} > geometry > mesh"),
+                format!(
+                    "mesh \"{filename}\" does not read: {why}; expected an STL, OBJ or COLLADA file"
+                ),
+            ));
+        }
+        Err(MeshProblem::Corrupt(why)) => format!("{why} (skipped: repair)"),
+    };
+    ctx.warn_link(
+        li,
+        format!(
+            "{element}: mesh \"{filename}\" is not loaded ({why}); the link's other shapes, or a fallback, stand in"
+        ),
+    );
+    Ok(Vec::new())
 }
 
 /// A primitive, or `None` for an empty `<geometry/>`, a mesh, or (repair) a degenerate size.

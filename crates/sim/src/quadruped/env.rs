@@ -1,0 +1,332 @@
+//! [`QuadrupedEnv`]: the robot's world built once, reset per scenario, stepped by joint
+//! targets.
+
+use rand::RngExt;
+use rapier3d::prelude::*;
+
+use super::build::{self, Handles, RobotSets};
+use super::metrics::Accumulators;
+use super::{
+    BodyShapes, EpisodeMetrics, QuadrupedConfig, QuadrupedError, QuadrupedObservation,
+    QuadrupedRobot, walking_direction,
+};
+use crate::env::{Env, Step};
+use crate::seeding::{Stream, scenario_rng};
+
+/// The quadruped environment.
+pub struct QuadrupedEnv {
+    pub(super) robot: QuadrupedRobot,
+    pub(super) config: QuadrupedConfig,
+    pub(super) template: RobotSets,
+    pub(super) handles: Handles,
+    /// Multibody link index of each leg joint, and its dof index in the generalized vectors.
+    pub(super) links: [usize; 12],
+    pub(super) dofs: [usize; 12],
+    pub(super) sets: RobotSets,
+    pub(super) ground: Vec<ColliderHandle>,
+    pub(super) pipeline: PhysicsPipeline,
+    pub(super) params: IntegrationParameters,
+    pub(super) islands: IslandManager,
+    pub(super) broad_phase: BroadPhaseBvh,
+    pub(super) narrow_phase: NarrowPhase,
+    pub(super) ccd: CCDSolver,
+    pub(super) soft_bodies: SoftBodySet,
+    pub(super) initial_joints: [Real; 12],
+    /// The last control step's targets: the servos' velocity reference is their rate.
+    pub(super) previous_targets: Option<[Real; 12]>,
+    pub(super) gravity: Vector,
+    pub(super) time: Real,
+    pub(super) steps: usize,
+    pub(super) start: Vector,
+    pub(super) forward_world: Vector,
+    pub(super) done: bool,
+    pub(super) metrics: EpisodeMetrics,
+    pub(super) acc: Accumulators,
+    pub(super) warnings: Vec<String>,
+}
+
+impl QuadrupedEnv {
+    /// Build the env: the robot's template world, once.
+    pub fn new(robot: QuadrupedRobot, config: QuadrupedConfig) -> Result<Self, QuadrupedError> {
+        config.validate()?;
+        let mut warnings = robot.warnings.clone();
+        let (template, handles) =
+            build::build_sets(&robot.model, &robot.legs, &robot.servos, &mut warnings);
+        let mut links = [0; 12];
+        let mut dofs = [0; 12];
+        for (i, h) in handles.joints.iter().enumerate() {
+            if let Some((mb, link)) = template.multibodies.get(*h) {
+                links[i] = link;
+                dofs[i] = mb.link(link).map_or(0, |l| l.assembly_id());
+            }
+        }
+        let params = IntegrationParameters {
+            dt: config.dt,
+            num_solver_iterations: config.solver_iterations,
+            num_internal_pgs_iterations: config.pgs_iterations,
+            ..Default::default()
+        };
+        let sets = template.clone();
+        let mut env = Self {
+            robot,
+            config,
+            template,
+            handles,
+            links,
+            dofs,
+            sets,
+            ground: Vec::new(),
+            pipeline: PhysicsPipeline::new(),
+            params,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            ccd: CCDSolver::new(),
+            soft_bodies: SoftBodySet::new(),
+            initial_joints: [0.0; 12],
+            previous_targets: None,
+            gravity: Vector::new(0.0, 0.0, -9.81),
+            time: 0.0,
+            steps: 0,
+            start: Vector::ZERO,
+            forward_world: Vector::X,
+            done: true,
+            metrics: EpisodeMetrics::default(),
+            acc: Accumulators::default(),
+            warnings,
+        };
+        env.reset(0);
+        Ok(env)
+    }
+
+    /// Load `path` and build the env.
+    pub fn from_urdf(
+        path: impl AsRef<std::path::Path>,
+        config: QuadrupedConfig,
+    ) -> Result<Self, QuadrupedError> {
+        let robot = QuadrupedRobot::load(path, &config)?;
+        Self::new(robot, config)
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &QuadrupedRobot {
+        &self.robot
+    }
+
+    /// The config.
+    pub fn config(&self) -> &QuadrupedConfig {
+        &self.config
+    }
+
+    /// Loader and builder warnings.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The simulated bodies as a viewer draws them: the base, then three per leg
+    /// (leg-major, [`LegPosition::ALL`] order, body outwards). Poses from [`Self::body_poses`].
+    pub fn body_shapes(&self) -> Vec<BodyShapes> {
+        super::bodies::body_shapes(&self.robot.model, &self.robot.legs)
+    }
+
+    /// World poses of the simulated bodies, in [`Self::body_shapes`] order.
+    pub fn body_poses(&self) -> [Pose; 13] {
+        self.handles.bodies.map(|h| *self.sets.bodies[h].position())
+    }
+
+    /// The joint angles the robot starts each episode in (e.g. the gait's first posture);
+    /// taken by the next reset.
+    pub fn set_initial_joints(&mut self, q: [Real; 12]) {
+        self.initial_joints = q;
+    }
+
+    /// Whether the episode has ended (terminated or truncated).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The damping vector of the robot's multibody: 6 floating-base dofs, then the joints.
+    /// Exposed so tests can check the base's stays zero.
+    pub fn multibody_damping(&self) -> Vec<Real> {
+        self.sets
+            .multibodies
+            .get(self.handles.joints[0])
+            .map(|(mb, _)| mb.damping().iter().copied().collect())
+            .unwrap_or_default()
+    }
+
+    /// One physics step; `false` if rapier panicked (a state it cannot handle, which the
+    /// finiteness checks did not foresee): the episode is then a diverged failure.
+    pub(super) fn physics_step(&mut self) -> bool {
+        let sets = &mut self.sets;
+        let pipeline = &mut self.pipeline;
+        let (params, gravity) = (&self.params, self.gravity);
+        let islands = &mut self.islands;
+        let broad_phase = &mut self.broad_phase;
+        let narrow_phase = &mut self.narrow_phase;
+        let soft_bodies = &mut self.soft_bodies;
+        let ccd = &mut self.ccd;
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            pipeline.step(
+                gravity,
+                params,
+                islands,
+                broad_phase,
+                narrow_phase,
+                &mut sets.bodies,
+                &mut sets.colliders,
+                &mut sets.impulse_joints,
+                &mut sets.multibodies,
+                soft_bodies,
+                ccd,
+                &(),
+                &(),
+            );
+        }))
+        .is_ok()
+    }
+}
+
+impl Env for QuadrupedEnv {
+    type Observation = QuadrupedObservation;
+    type Action = [Real; 12];
+    type Outcome = EpisodeMetrics;
+
+    fn reset(&mut self, seed: u64) -> QuadrupedObservation {
+        self.sets.clone_from(&self.template);
+        self.islands = IslandManager::new();
+        self.broad_phase = BroadPhaseBvh::new();
+        self.narrow_phase = NarrowPhase::new();
+        self.ccd = CCDSolver::new();
+        self.pipeline = PhysicsPipeline::new();
+
+        let mut rng = scenario_rng(seed, Stream::Friction);
+        let [lo, hi] = self.config.friction;
+        let friction = if hi > lo {
+            rng.random_range(lo..=hi)
+        } else {
+            lo
+        };
+        self.ground.clear();
+        for c in self.config.terrain.colliders(seed, friction) {
+            self.ground.push(self.sets.colliders.insert(c));
+        }
+        // The scenario's friction is the foot-ground friction: rapier averages the two
+        // colliders' coefficients by default, so give the robot's the same value.
+        for (_, c) in self.sets.colliders.iter_mut() {
+            c.set_friction(friction);
+        }
+
+        // Pose the robot: joints at the initial posture, feet just above the ground.
+        let legs = &self.robot.legs;
+        let mut q0 = self.initial_joints;
+        let mut lowest = Real::INFINITY;
+        for (l, leg) in legs.legs.iter().enumerate() {
+            let q = leg.chain.clamp([q0[3 * l], q0[3 * l + 1], q0[3 * l + 2]]);
+            q0[3 * l..3 * l + 3].copy_from_slice(&q);
+            let foot = leg.chain.foot_position(q);
+            lowest = lowest.min(foot.dot(legs.frame.up) - leg.foot_radius);
+        }
+        let ground_top = match self.config.terrain {
+            crate::terrain::TerrainConfig::Flat => 0.0,
+            crate::terrain::TerrainConfig::Rough { amplitude_m, .. } => 0.5 * amplitude_m,
+        };
+        let lift = ground_top - lowest + 0.002;
+        if let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) {
+            let mut disp = vec![0.0; mb.ndofs()];
+            disp[super::BASE_HEIGHT] = lift;
+            for i in 0..12 {
+                disp[self.dofs[i]] = q0[i];
+            }
+            mb.apply_displacements(&disp);
+            mb.forward_kinematics(&self.sets.bodies, false);
+            mb.update_rigid_bodies(&mut self.sets.bodies, true);
+        }
+        self.time = 0.0;
+        self.steps = 0;
+        self.done = false;
+        self.acc = Accumulators::default();
+        self.previous_targets = None;
+        let (centre, rot, _, _) = self.torso();
+        self.start = centre;
+        self.forward_world = walking_direction(rot);
+        self.metrics = EpisodeMetrics::default();
+        self.observe()
+    }
+
+    fn step(&mut self, action: &[Real; 12]) -> Step<QuadrupedObservation> {
+        if self.done {
+            return Step {
+                observation: self.observe(),
+                reward: 0.0,
+                terminated: self.metrics.fell,
+                truncated: !self.metrics.fell,
+            };
+        }
+        let (before, before_rotation, _, _) = self.torso();
+        let reference = self.velocity_reference(action);
+        let mut state_finite = true;
+        for _ in 0..self.config.control_substeps {
+            // A non-finite state must not reach rapier again: its solver asserts on NaN.
+            if !self.state_is_finite() {
+                state_finite = false;
+                break;
+            }
+            self.drive(action, &reference);
+            if !self.physics_step() {
+                state_finite = false;
+                break;
+            }
+            self.record_slip();
+            self.record_power();
+        }
+        state_finite &= self.state_is_finite();
+        self.time += self.config.control_dt();
+        self.steps += 1;
+        let (centre, rot, roll, pitch) = self.torso();
+        let diverged =
+            !(state_finite && centre.is_finite() && rot.is_finite()) || centre.length() > 1.0e4;
+        if !diverged {
+            self.acc
+                .travel
+                .record_step(before, before_rotation, centre, rot);
+        }
+        let tilt = roll.abs().max(pitch.abs());
+        if tilt.is_finite() {
+            self.acc.max_tilt = self.acc.max_tilt.max(tilt);
+        }
+        let fell = diverged
+            || tilt > self.config.fall.max_tilt_deg.to_radians()
+            || centre.z < self.config.fall.min_height_m;
+        let truncated = !fell && self.steps >= self.config.episode_steps();
+        let reward = if diverged {
+            0.0
+        } else {
+            f64::from((centre - before).dot(self.forward_world))
+        };
+        if fell || truncated {
+            self.done = true;
+            self.finish_metrics(centre, fell, diverged);
+        }
+        let observation = if diverged {
+            QuadrupedObservation {
+                time: self.time,
+                ..Default::default()
+            }
+        } else {
+            self.observe()
+        };
+        Step {
+            observation,
+            reward,
+            terminated: fell,
+            truncated,
+        }
+    }
+
+    /// The episode's metrics, filled in when it ends (terminated or truncated); all zero
+    /// while it runs.
+    fn outcome(&self) -> EpisodeMetrics {
+        self.metrics
+    }
+}

@@ -1,0 +1,363 @@
+//! The leg servos: each joint's torque limit, speed, damping and PD gains from the URDF and
+//! the config (placeholders replaced), and how the env drives them every physics step.
+
+use rapier3d::math::{Pose, Real};
+use rapier3d::prelude::JointAxis;
+
+use super::QuadrupedEnv;
+use super::bodies::{mass_of, sim_groups};
+use super::config::{Gain, QuadrupedConfig};
+use crate::urdf::{Legs, RobotModel, UrdfError};
+
+/// The servo of one leg joint, after URDF values and config overrides.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Servo {
+    /// Torque limit at rest, N m.
+    pub effort: Real,
+    /// No-load speed: available torque reaches zero here, rad/s.
+    pub velocity: Real,
+    /// Viscous joint damping, N m s/rad.
+    pub damping: Real,
+    /// Position limits, rad.
+    pub limits: [Real; 2],
+    /// PD position gain, N m/rad.
+    pub kp: Real,
+    /// PD velocity gain, N m s/rad.
+    pub kd: Real,
+    /// Rotor inertia (reflected armature) on the joint, kg m^2.
+    pub armature: Real,
+    /// Dry joint friction (URDF `<dynamics friction>`, MJCF `frictionloss`), N m.
+    pub friction: Real,
+}
+
+impl Servo {
+    /// `q` moved into the position limits (NaN stays NaN).
+    pub fn clamp(&self, q: Real) -> Real {
+        // max/min, not clamp: never panics, whatever the limits.
+        q.max(self.limits[0]).min(self.limits[1])
+    }
+}
+
+/// The joint error at which an `auto` position gain asks for the servo's whole effort, rad.
+pub const AUTO_KP_ERROR_RAD: Real = 0.1;
+
+/// The 12 leg servos: the URDF's values, or the config's overrides, with placeholders
+/// replaced when `servo.replace_placeholders` is set (the default).
+///
+/// A placeholder is a value no walking robot's servo has: an effort of zero or over 100 times
+/// the torque that holding the whole robot on one straight leg needs, a speed under 1 rad/s,
+/// or damping that would absorb the whole torque below the speed limit. Its stand-in is the
+/// Aibo-class servo of `assets/aibo.urdf` (1.2 N m, 6 rad/s, 0.02 N m s/rad) scaled to the
+/// robot: torque with weight x leg length, speed with 1 / sqrt(leg length) (equal Froude
+/// number), damping as a tenth of torque / speed.
+pub(crate) fn servos(
+    model: &RobotModel,
+    legs: &Legs,
+    config: &QuadrupedConfig,
+    warnings: &mut Vec<String>,
+) -> Result<[Servo; 12], UrdfError> {
+    let stand_in = StandIn::for_robot(model, legs);
+    let armatures = legs
+        .legs
+        .each_ref()
+        .map(|leg| leg.joints.map(|j| armature_of(&model.joints[j], config)));
+    let inertias = leg_inertias(model, legs, armatures.as_flattened());
+    let mut out = [Servo {
+        effort: 0.0,
+        velocity: 0.0,
+        damping: 0.0,
+        limits: [0.0; 2],
+        kp: 0.0,
+        kd: 0.0,
+        armature: 0.0,
+        friction: 0.0,
+    }; 12];
+    for (l, leg) in legs.legs.iter().enumerate() {
+        for k in 0..3 {
+            let j = &model.joints[leg.joints[k]];
+            let effort = effort_of(j, config, &stand_in, model, warnings)?;
+            let velocity = velocity_of(j, config, &stand_in, model, warnings)?;
+            let damping = damping_of(j, config, effort, velocity, warnings);
+            let (kp, kd) = gains(config, j, effort, inertias[3 * l + k]);
+            out[3 * l + k] = Servo {
+                effort,
+                velocity,
+                damping,
+                limits: leg.chain.limits[k],
+                kp,
+                kd,
+                armature: armatures[l][k],
+                friction: dry_friction(j, model),
+            };
+        }
+    }
+    Ok(out)
+}
+
+/// A joint's simulated dry friction, N m: MJCF's `frictionloss`, which MuJoCo simulates as
+/// written. A URDF's `<dynamics friction>` is not simulated: published files use it for
+/// placeholders (the ERS-7's 10000 N m would lock every joint) as often as for measurements,
+/// and the servo's damping already stands for the joint's losses.
+fn dry_friction(j: &crate::urdf::Joint, model: &RobotModel) -> Real {
+    match model.format {
+        crate::robot_file::RobotFormat::Mjcf => j.friction,
+        crate::robot_file::RobotFormat::Urdf => 0.0,
+    }
+}
+
+/// The Aibo-class servo scaled to a robot: what stands in for placeholder values.
+struct StandIn {
+    effort: Real,
+    velocity: Real,
+    /// The largest plausible effort: 100 times holding the robot on one straight leg.
+    max_effort: Real,
+}
+
+impl StandIn {
+    fn for_robot(model: &RobotModel, legs: &Legs) -> Self {
+        let mass = model.mass();
+        let leg_len = legs.leg_length();
+        Self {
+            effort: 1.2 * (mass * leg_len) / (1.51 * 0.1301),
+            velocity: 6.0 * (0.1301 / leg_len.max(0.01)).sqrt(),
+            max_effort: 100.0 * mass * 9.81 * leg_len,
+        }
+    }
+}
+
+/// A leg joint's torque limit: the override, the URDF's, or the stand-in for a placeholder.
+fn effort_of(
+    j: &crate::urdf::Joint,
+    config: &QuadrupedConfig,
+    stand_in: &StandIn,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<Real, UrdfError> {
+    if let Some(v) = config.servo.effort_nm {
+        return Ok(v);
+    }
+    let effort = j.effort;
+    if !(effort.is_nan() || effort <= 0.0 || effort > stand_in.max_effort) {
+        return Ok(effort);
+    }
+    let el = format!("joint \"{}\" > limit", j.name);
+    if !config.servo.replace_placeholders {
+        return Err(UrdfError::Unusable {
+            file: model.source.clone(),
+            message: format!(
+                "{el}: effort {effort} N m is not a servo's torque limit; set servo.effort_nm or servo.replace_placeholders"
+            ),
+        });
+    }
+    warnings.push(format!(
+        "{el}: effort {effort} N m looks like a placeholder; {:.3} N m (an Aibo-class servo scaled to this robot) stands in",
+        stand_in.effort
+    ));
+    Ok(stand_in.effort)
+}
+
+/// A leg joint's no-load speed: the override, the URDF's, or the stand-in for a placeholder.
+fn velocity_of(
+    j: &crate::urdf::Joint,
+    config: &QuadrupedConfig,
+    stand_in: &StandIn,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<Real, UrdfError> {
+    if let Some(v) = config.servo.velocity_rad_s {
+        return Ok(v);
+    }
+    let velocity = j.velocity;
+    if !(velocity.is_nan() || velocity < 1.0) {
+        return Ok(velocity);
+    }
+    let el = format!("joint \"{}\" > limit", j.name);
+    if !config.servo.replace_placeholders && config.servo.enabled {
+        return Err(UrdfError::Unusable {
+            file: model.source.clone(),
+            message: format!(
+                "{el}: velocity {velocity} rad/s is too slow to walk; set servo.velocity_rad_s or servo.replace_placeholders"
+            ),
+        });
+    }
+    if !config.servo.replace_placeholders {
+        return Ok(velocity);
+    }
+    warnings.push(format!(
+        "{el}: velocity {velocity} rad/s looks like a placeholder; {:.2} rad/s stands in",
+        stand_in.velocity
+    ));
+    Ok(stand_in.velocity)
+}
+
+/// A leg joint's viscous damping: the override, the URDF's, or a tenth of torque / speed
+/// where the URDF's would absorb the whole torque below the speed limit.
+fn damping_of(
+    j: &crate::urdf::Joint,
+    config: &QuadrupedConfig,
+    effort: Real,
+    velocity: Real,
+    warnings: &mut Vec<String>,
+) -> Real {
+    if let Some(v) = config.servo.damping_nms {
+        return v;
+    }
+    let damping = j.damping;
+    // A servo without a speed limit (MJCF's) has no speed for its damping to eat the torque at.
+    if !velocity.is_finite() || damping * velocity <= effort {
+        return damping;
+    }
+    let stand_in = 0.1 * effort / velocity;
+    let what = format!(
+        "joint \"{}\" > dynamics: damping {damping} N m s/rad absorbs the whole torque below the speed limit",
+        j.name
+    );
+    if config.servo.replace_placeholders {
+        warnings.push(format!("{what}; {stand_in:.4} stands in"));
+        stand_in
+    } else {
+        warnings.push(format!(
+            "{what}; a placeholder? (servo.damping_nms overrides it)"
+        ));
+        damping
+    }
+}
+
+/// A joint's PD gains: the config's; for `auto`, the file's position servo where it has one
+/// (an MJCF position actuator's `kp` and `kv`), else derived from the servo's `effort` and the
+/// leg's `inertia` about the joint (armature included).
+fn gains(
+    config: &QuadrupedConfig,
+    joint: &crate::urdf::Joint,
+    effort: Real,
+    inertia: Real,
+) -> (Real, Real) {
+    let file = joint.position_gains;
+    let kp = match (config.kp, file) {
+        (Gain::Value(v), _) => v,
+        (Gain::Auto, Some(g)) => g.kp,
+        (Gain::Auto, None) => effort / AUTO_KP_ERROR_RAD,
+    };
+    let kd = match (config.kd, file) {
+        (Gain::Value(v), _) => v,
+        (Gain::Auto, Some(g)) => g.kd,
+        (Gain::Auto, None) => 2.0 * (kp * inertia).sqrt(),
+    };
+    (kp, kd)
+}
+
+/// A leg joint's rotor armature: the file's (MJCF `armature`), else the config's.
+fn armature_of(joint: &crate::urdf::Joint, config: &QuadrupedConfig) -> Real {
+    joint.armature.unwrap_or(config.armature)
+}
+
+/// Each leg joint's inertia about its own axis at q = 0, kg m^2: the bodies it moves (its
+/// own and the ones further out) plus each joint's rotor `armature` (leg-major).
+fn leg_inertias(model: &RobotModel, legs: &Legs, armature: &[Real]) -> [Real; 12] {
+    let (group, pose) = sim_groups(model, legs);
+    let members = |g: usize| -> Vec<(usize, Pose)> {
+        (0..model.links.len())
+            .filter(|l| group[*l] == g)
+            .map(|l| (l, pose[l]))
+            .collect()
+    };
+    let mut out = [0.0; 12];
+    out.copy_from_slice(armature);
+    for (l, leg) in legs.legs.iter().enumerate() {
+        // The three bodies' poses and mass properties in the base frame at q = 0.
+        let mut frames = [Pose::IDENTITY; 3];
+        let mut bodies = Vec::with_capacity(3);
+        let mut parent_pose = Pose::IDENTITY;
+        for (k, frame) in frames.iter_mut().enumerate() {
+            let j = &model.joints[leg.joints[k]];
+            *frame = parent_pose * pose[j.parent] * j.origin;
+            bodies.push(mass_of(model, &members(1 + 3 * l + k)).transform_by(frame));
+            parent_pose = *frame;
+        }
+        for (k, frame) in frames.iter().enumerate() {
+            let axis = frame.rotation * model.joints[leg.joints[k]].axis;
+            let pivot = frame.translation;
+            for body in &bodies[k..] {
+                let lever = (body.local_com - pivot).cross(axis);
+                let spin = axis.dot(body.reconstruct_inertia_matrix() * axis);
+                out[3 * l + k] += spin + body.mass() * lever.length_squared();
+            }
+        }
+    }
+    out
+}
+
+impl QuadrupedEnv {
+    /// The servos' velocity reference for this control step's `targets`: how fast the
+    /// targets moved since the last control step (their rate over one control period), at
+    /// most each servo's no-load speed (no servo is asked to outrun itself, however far a
+    /// target jumps), or zero where that is unknown (the first step, a non-finite target) or
+    /// the servos track position only (`servo.velocity_feedforward` off).
+    pub(super) fn velocity_reference(&mut self, targets: &[Real; 12]) -> [Real; 12] {
+        let mut reference = [0.0; 12];
+        if !self.config.servo.velocity_feedforward {
+            return reference;
+        }
+        if let Some(previous) = self.previous_targets {
+            let rate = 1.0 / self.config.control_dt();
+            for (i, r) in reference.iter_mut().enumerate() {
+                let servo = &self.robot.servos[i];
+                let [now, before] = [targets[i], previous[i]].map(|q| servo.clamp(q));
+                let v = ((now - before) * rate)
+                    .max(-servo.velocity)
+                    .min(servo.velocity);
+                *r = if v.is_finite() { v } else { 0.0 };
+            }
+        }
+        self.previous_targets = Some(*targets);
+        reference
+    }
+
+    /// Set the motors' targets, their velocity `reference` and the servo torque available at
+    /// the current joint speeds.
+    // Joint i indexes five parallel arrays (targets, references, servos, links, dofs).
+    #[allow(clippy::needless_range_loop)]
+    pub(super) fn drive(&mut self, targets: &[Real; 12], reference: &[Real; 12]) {
+        let servo_line = self.config.servo.enabled;
+        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
+            return;
+        };
+        for i in 0..12 {
+            let s = self.robot.servos[i];
+            let v = mb.generalized_velocity()[self.dofs[i]];
+            let Some(link) = mb.link_mut(self.links[i]) else {
+                continue;
+            };
+            let q = link.joint.coords()[super::HINGE_ANGLE];
+            let target = if targets[i].is_finite() {
+                s.clamp(targets[i])
+            } else {
+                q
+            };
+            let torque = s.kp * (target - q) + s.kd * (reference[i] - v);
+            // A DC servo's torque falls with back-EMF when driving along the motion; braking
+            // against it keeps the full stall torque.
+            let available = if servo_line && torque * v > 0.0 {
+                s.effort * (1.0 - v.abs() / s.velocity).clamp(0.0, 1.0)
+            } else {
+                s.effort
+            };
+            let available = if available.is_finite() {
+                available
+            } else {
+                0.0
+            };
+            if torque.abs() > available {
+                self.acc.saturated += 1;
+            }
+            self.acc
+                .travel
+                .set_motor_torque(i, torque.clamp(-available, available));
+            self.acc.joint_substeps += 1;
+            link.joint
+                .data
+                .set_motor(JointAxis::AngX, target, reference[i], s.kp, s.kd)
+                .set_motor_max_force(JointAxis::AngX, available);
+        }
+    }
+}
