@@ -27,6 +27,7 @@ pub mod robot_file;
 pub mod seeding;
 pub mod terrain;
 pub mod urdf;
+mod world;
 
 pub use env::{Env, Episode, Observer, Policy, Step, run_episode};
 pub use pool::EnvPool;

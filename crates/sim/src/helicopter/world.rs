@@ -10,6 +10,7 @@
 use rapier3d::prelude::*;
 
 use super::body::HelicopterBody;
+use crate::world::SimWorld;
 
 /// Extra clearance, metres, beyond the airframe's reach and a substep's travel, below which
 /// the full pipeline takes over: it covers the pipeline's contact prediction distance and
@@ -25,54 +26,10 @@ pub enum PhysicsPath {
     Pipeline,
 }
 
-/// The world state a fresh environment starts from, kept to restore it exactly.
-///
-/// `PhysicsWorld` is not `Clone` (its pipelines are workspaces); every set it owns is.
-struct Pristine {
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    ccd_solver: CCDSolver,
-}
-
-impl Pristine {
-    fn of(world: &PhysicsWorld) -> Self {
-        Self {
-            islands: world.islands.clone(),
-            broad_phase: world.broad_phase.clone(),
-            narrow_phase: world.narrow_phase.clone(),
-            bodies: world.bodies.clone(),
-            colliders: world.colliders.clone(),
-            impulse_joints: world.impulse_joints.clone(),
-            multibody_joints: world.multibody_joints.clone(),
-            ccd_solver: world.ccd_solver.clone(),
-        }
-    }
-
-    fn restore_into(&self, world: &mut PhysicsWorld) {
-        world.islands.clone_from(&self.islands);
-        world.broad_phase.clone_from(&self.broad_phase);
-        world.narrow_phase.clone_from(&self.narrow_phase);
-        world.bodies.clone_from(&self.bodies);
-        world.colliders.clone_from(&self.colliders);
-        world.impulse_joints.clone_from(&self.impulse_joints);
-        world.multibody_joints.clone_from(&self.multibody_joints);
-        world.ccd_solver.clone_from(&self.ccd_solver);
-        // Workspaces only, but a fresh one leaves nothing of the last episode behind.
-        world.physics_pipeline = PhysicsPipeline::new();
-        world.collision_pipeline = CollisionPipeline::new();
-    }
-}
-
 /// The helicopter's body (and the ground) in a rapier world.
 pub(crate) struct HeliWorld {
-    world: PhysicsWorld,
+    world: SimWorld,
     handle: RigidBodyHandle,
-    pristine: Pristine,
     /// The pipeline has stepped since the last restore: its contact caches, broad phase and
     /// solver warm starts now hold this episode's history.
     pipeline_dirty: bool,
@@ -141,11 +98,9 @@ impl HeliWorld {
             bodies, colliders, ..
         } = &mut world;
         bodies[handle].recompute_mass_properties_from_colliders(colliders);
-        let pristine = Pristine::of(&world);
         Self {
-            world,
+            world: SimWorld::seal(world),
             handle,
-            pristine,
             pipeline_dirty: false,
             ground_z,
             reach_m,
@@ -154,7 +109,7 @@ impl HeliWorld {
 
     /// The helicopter's rigid body.
     pub(crate) fn body(&self) -> &RigidBody {
-        &self.world.bodies[self.handle]
+        &self.world.physics().bodies[self.handle]
     }
 
     /// The farthest point of any collision shape from the centre of mass, metres.
@@ -170,7 +125,10 @@ impl HeliWorld {
 
     /// The pipeline's constraint solver iterations.
     pub(crate) fn solver_iterations(&self) -> usize {
-        self.world.integration_parameters.num_solver_iterations
+        self.world
+            .physics()
+            .integration_parameters
+            .num_solver_iterations
     }
 
     /// Puts the body at `pose`, at rest, with every other part of the world as it was when
@@ -179,10 +137,10 @@ impl HeliWorld {
         if self.pipeline_dirty {
             // Only the pipeline leaves history in the world (contacts, warm starts, the
             // broad phase); the direct path touches the body alone, which is reset below.
-            self.pristine.restore_into(&mut self.world);
+            self.world.restore();
             self.pipeline_dirty = false;
         }
-        let body = &mut self.world.bodies[self.handle];
+        let body = &mut self.world.physics_mut().bodies[self.handle];
         body.set_position(pose, true);
         body.set_vels(RigidBodyVelocity::zero(), true);
         body.reset_forces(true);
@@ -196,7 +154,7 @@ impl HeliWorld {
         let body = self.body();
         let z = body.translation().z;
         let sink = body.linvel().z.abs();
-        let travel = 2.0 * sink * self.world.integration_parameters.dt;
+        let travel = 2.0 * sink * self.world.physics().integration_parameters.dt;
         z + self.reach_m + travel + GROUND_MARGIN_M >= self.ground_z
     }
 
@@ -212,13 +170,16 @@ impl HeliWorld {
             self.integrate_directly(force, torque);
             PhysicsPath::Direct
         } else {
-            let body = &mut self.world.bodies[self.handle];
+            let body = &mut self.world.physics_mut().bodies[self.handle];
             // rapier keeps user forces until reset: replace, never accumulate.
             body.reset_forces(false);
             body.reset_torques(false);
             body.add_force(force, false);
             body.add_torque(torque, false);
-            self.world.step();
+            if let Err(panicked) = self.world.step() {
+                // The helicopter has no diverged outcome for a rapier panic: it stays a panic.
+                std::panic::resume_unwind(panicked.0);
+            }
             self.pipeline_dirty = true;
             PhysicsPath::Pipeline
         }
@@ -228,9 +189,10 @@ impl HeliWorld {
     /// forces (with gravity) into velocities, the gyroscopic correction of the angular
     /// velocity, then the pose from the new velocities (semi-implicit Euler).
     fn integrate_directly(&mut self, force: Vector, torque: Vector) {
-        let dt = self.world.integration_parameters.dt;
-        let gravity = self.world.gravity;
-        let body = &mut self.world.bodies[self.handle];
+        let physics = self.world.physics_mut();
+        let dt = physics.integration_parameters.dt;
+        let gravity = physics.gravity;
+        let body = &mut physics.bodies[self.handle];
         let mprops = body.mass_properties();
         let mut forces = RigidBodyForces {
             user_force: force,

@@ -1,4 +1,4 @@
-//! URDF model + legs -> a rapier multibody template (built once per env, cloned per reset).
+//! URDF model + legs -> the robot's rapier sets (built once per env, then sealed in its world).
 //!
 //! The simulated robot has 13 bodies: the base, which lumps every link not moved by a leg
 //! joint (head, tail, sensors: their joints are held at 0), and three bodies per leg, each
@@ -18,8 +18,7 @@ use super::Servo;
 use super::bodies::{mass_of, sim_groups};
 use crate::urdf::{Geometry, Leg, Legs, RobotModel};
 
-/// The rapier sets of one robot (no ground), cloneable.
-#[derive(Clone)]
+/// The rapier sets of one robot (no ground), as built: the env moves them into its world.
 pub(crate) struct RobotSets {
     pub bodies: RigidBodySet,
     pub colliders: ColliderSet,

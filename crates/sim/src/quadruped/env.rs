@@ -4,7 +4,7 @@
 use rand::RngExt;
 use rapier3d::prelude::*;
 
-use super::build::{self, Handles, RobotSets};
+use super::build::{self, Handles};
 use super::metrics::Accumulators;
 use super::{
     BodyShapes, EpisodeMetrics, QuadrupedConfig, QuadrupedError, QuadrupedObservation,
@@ -12,29 +12,22 @@ use super::{
 };
 use crate::env::{Env, Step};
 use crate::seeding::{Stream, scenario_rng};
+use crate::world::SimWorld;
 
 /// The quadruped environment.
 pub struct QuadrupedEnv {
     pub(super) robot: QuadrupedRobot,
     pub(super) config: QuadrupedConfig,
-    pub(super) template: RobotSets,
+    /// The robot (no ground) as built; every reset restores it and adds the scenario's ground.
+    pub(super) world: SimWorld,
     pub(super) handles: Handles,
     /// Multibody link index of each leg joint, and its dof index in the generalized vectors.
     pub(super) links: [usize; 12],
     pub(super) dofs: [usize; 12],
-    pub(super) sets: RobotSets,
     pub(super) ground: Vec<ColliderHandle>,
-    pub(super) pipeline: PhysicsPipeline,
-    pub(super) params: IntegrationParameters,
-    pub(super) islands: IslandManager,
-    pub(super) broad_phase: BroadPhaseBvh,
-    pub(super) narrow_phase: NarrowPhase,
-    pub(super) ccd: CCDSolver,
-    pub(super) soft_bodies: SoftBodySet,
     pub(super) initial_joints: [Real; 12],
     /// The last control step's targets: the servos' velocity reference is their rate.
     pub(super) previous_targets: Option<[Real; 12]>,
-    pub(super) gravity: Vector,
     pub(super) time: Real,
     pub(super) steps: usize,
     pub(super) start: Vector,
@@ -60,32 +53,30 @@ impl QuadrupedEnv {
                 dofs[i] = mb.link(link).map_or(0, |l| l.assembly_id());
             }
         }
-        let params = IntegrationParameters {
-            dt: config.dt,
-            num_solver_iterations: config.solver_iterations,
-            num_internal_pgs_iterations: config.pgs_iterations,
-            ..Default::default()
+        let physics = PhysicsWorld {
+            gravity: Vector::new(0.0, 0.0, -9.81),
+            integration_parameters: IntegrationParameters {
+                dt: config.dt,
+                num_solver_iterations: config.solver_iterations,
+                num_internal_pgs_iterations: config.pgs_iterations,
+                ..Default::default()
+            },
+            bodies: template.bodies,
+            colliders: template.colliders,
+            impulse_joints: template.impulse_joints,
+            multibody_joints: template.multibodies,
+            ..PhysicsWorld::new()
         };
-        let sets = template.clone();
         let mut env = Self {
             robot,
             config,
-            template,
+            world: SimWorld::seal(physics),
             handles,
             links,
             dofs,
-            sets,
             ground: Vec::new(),
-            pipeline: PhysicsPipeline::new(),
-            params,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            ccd: CCDSolver::new(),
-            soft_bodies: SoftBodySet::new(),
             initial_joints: [0.0; 12],
             previous_targets: None,
-            gravity: Vector::new(0.0, 0.0, -9.81),
             time: 0.0,
             steps: 0,
             start: Vector::ZERO,
@@ -131,7 +122,8 @@ impl QuadrupedEnv {
 
     /// World poses of the simulated bodies, in [`Self::body_shapes`] order.
     pub fn body_poses(&self) -> [Pose; 13] {
-        self.handles.bodies.map(|h| *self.sets.bodies[h].position())
+        let bodies = &self.world.physics().bodies;
+        self.handles.bodies.map(|h| *bodies[h].position())
     }
 
     /// The joint angles the robot starts each episode in (e.g. the gait's first posture);
@@ -148,8 +140,9 @@ impl QuadrupedEnv {
     /// The damping vector of the robot's multibody: 6 floating-base dofs, then the joints.
     /// Exposed so tests can check the base's stays zero.
     pub fn multibody_damping(&self) -> Vec<Real> {
-        self.sets
-            .multibodies
+        self.world
+            .physics()
+            .multibody_joints
             .get(self.handles.joints[0])
             .map(|(mb, _)| mb.damping().iter().copied().collect())
             .unwrap_or_default()
@@ -158,32 +151,7 @@ impl QuadrupedEnv {
     /// One physics step; `false` if rapier panicked (a state it cannot handle, which the
     /// finiteness checks did not foresee): the episode is then a diverged failure.
     pub(super) fn physics_step(&mut self) -> bool {
-        let sets = &mut self.sets;
-        let pipeline = &mut self.pipeline;
-        let (params, gravity) = (&self.params, self.gravity);
-        let islands = &mut self.islands;
-        let broad_phase = &mut self.broad_phase;
-        let narrow_phase = &mut self.narrow_phase;
-        let soft_bodies = &mut self.soft_bodies;
-        let ccd = &mut self.ccd;
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            pipeline.step(
-                gravity,
-                params,
-                islands,
-                broad_phase,
-                narrow_phase,
-                &mut sets.bodies,
-                &mut sets.colliders,
-                &mut sets.impulse_joints,
-                &mut sets.multibodies,
-                soft_bodies,
-                ccd,
-                &(),
-                &(),
-            );
-        }))
-        .is_ok()
+        self.world.step().is_ok()
     }
 }
 
@@ -193,12 +161,8 @@ impl Env for QuadrupedEnv {
     type Outcome = EpisodeMetrics;
 
     fn reset(&mut self, seed: u64) -> QuadrupedObservation {
-        self.sets.clone_from(&self.template);
-        self.islands = IslandManager::new();
-        self.broad_phase = BroadPhaseBvh::new();
-        self.narrow_phase = NarrowPhase::new();
-        self.ccd = CCDSolver::new();
-        self.pipeline = PhysicsPipeline::new();
+        self.world.restore();
+        let physics = self.world.physics_mut();
 
         let mut rng = scenario_rng(seed, Stream::Friction);
         let [lo, hi] = self.config.friction;
@@ -209,11 +173,11 @@ impl Env for QuadrupedEnv {
         };
         self.ground.clear();
         for c in self.config.terrain.colliders(seed, friction) {
-            self.ground.push(self.sets.colliders.insert(c));
+            self.ground.push(physics.colliders.insert(c));
         }
         // The scenario's friction is the foot-ground friction: rapier averages the two
         // colliders' coefficients by default, so give the robot's the same value.
-        for (_, c) in self.sets.colliders.iter_mut() {
+        for (_, c) in physics.colliders.iter_mut() {
             c.set_friction(friction);
         }
 
@@ -232,15 +196,16 @@ impl Env for QuadrupedEnv {
             crate::terrain::TerrainConfig::Rough { amplitude_m, .. } => 0.5 * amplitude_m,
         };
         let lift = ground_top - lowest + 0.002;
-        if let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) {
+        let physics = self.world.physics_mut();
+        if let Some((mb, _)) = physics.multibody_joints.get_mut(self.handles.joints[0]) {
             let mut disp = vec![0.0; mb.ndofs()];
             disp[super::BASE_HEIGHT] = lift;
             for i in 0..12 {
                 disp[self.dofs[i]] = q0[i];
             }
             mb.apply_displacements(&disp);
-            mb.forward_kinematics(&self.sets.bodies, false);
-            mb.update_rigid_bodies(&mut self.sets.bodies, true);
+            mb.forward_kinematics(&physics.bodies, false);
+            mb.update_rigid_bodies(&mut physics.bodies, true);
         }
         self.time = 0.0;
         self.steps = 0;

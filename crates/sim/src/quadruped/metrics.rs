@@ -51,7 +51,12 @@ pub(super) struct Accumulators {
 impl QuadrupedEnv {
     /// The motors' power over the physics step just taken.
     pub(super) fn record_power(&mut self) {
-        let Some((mb, _)) = self.sets.multibodies.get(self.handles.joints[0]) else {
+        let Some((mb, _)) = self
+            .world
+            .physics()
+            .multibody_joints
+            .get(self.handles.joints[0])
+        else {
             return;
         };
         let velocity = mb.generalized_velocity();
@@ -62,7 +67,7 @@ impl QuadrupedEnv {
     pub(super) fn record_slip(&mut self) {
         for l in 0..4 {
             if self.foot_in_contact(l) {
-                let shin = &self.sets.bodies[self.handles.shins[l]];
+                let shin = &self.world.physics().bodies[self.handles.shins[l]];
                 // At the contact point, not the sphere's centre: a rolling foot does not slip.
                 let up = Vector::Z;
                 let r = self.robot.legs.legs[l].foot_radius;

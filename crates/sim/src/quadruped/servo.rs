@@ -319,7 +319,8 @@ impl QuadrupedEnv {
     #[allow(clippy::needless_range_loop)]
     pub(super) fn drive(&mut self, targets: &[Real; 12], reference: &[Real; 12]) {
         let servo_line = self.config.servo.enabled;
-        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
+        let physics = self.world.physics_mut();
+        let Some((mb, _)) = physics.multibody_joints.get_mut(self.handles.joints[0]) else {
             return;
         };
         for i in 0..12 {

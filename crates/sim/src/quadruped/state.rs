@@ -11,7 +11,8 @@ impl QuadrupedEnv {
     pub fn tilt_torso(&mut self, roll: Real, pitch: Real) {
         let f = self.robot.legs.frame;
         let hips = self.robot.legs.hip_centre();
-        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
+        let physics = self.world.physics_mut();
+        let Some((mb, _)) = physics.multibody_joints.get_mut(self.handles.joints[0]) else {
             return;
         };
         let root = *mb.root().local_to_world();
@@ -25,13 +26,13 @@ impl QuadrupedEnv {
         disp[BASE_TRANSLATION].copy_from_slice(&[dt.x, dt.y, dt.z]);
         disp[BASE_ROTATION].copy_from_slice(&[scaled.x, scaled.y, scaled.z]);
         mb.apply_displacements(&disp);
-        mb.forward_kinematics(&self.sets.bodies, false);
-        mb.update_rigid_bodies(&mut self.sets.bodies, true);
+        mb.forward_kinematics(&physics.bodies, false);
+        mb.update_rigid_bodies(&mut physics.bodies, true);
     }
 
     /// Torso state: hip centre in the world, body-frame rotation, roll, pitch.
     pub(super) fn torso(&self) -> (Vector, Rotation, Real, Real) {
-        let base = &self.sets.bodies[self.handles.base];
+        let base = &self.world.physics().bodies[self.handles.base];
         let pose = *base.position();
         let f = self.robot.legs.frame;
         let centre = pose.transform_point(self.robot.legs.hip_centre());
@@ -51,7 +52,7 @@ impl QuadrupedEnv {
 
     pub(super) fn observe(&self) -> QuadrupedObservation {
         let (centre, rot, roll, pitch) = self.torso();
-        let base = &self.sets.bodies[self.handles.base];
+        let base = &self.world.physics().bodies[self.handles.base];
         let v = base.velocity_at_point(centre);
         let w = base.angvel();
         let mut obs = QuadrupedObservation {
@@ -63,7 +64,12 @@ impl QuadrupedEnv {
             torso_angvel: w.to_array(),
             ..Default::default()
         };
-        if let Some((mb, _)) = self.sets.multibodies.get(self.handles.joints[0]) {
+        if let Some((mb, _)) = self
+            .world
+            .physics()
+            .multibody_joints
+            .get(self.handles.joints[0])
+        {
             let vel = mb.generalized_velocity();
             for i in 0..12 {
                 if let Some(link) = mb.link(self.links[i]) {
@@ -86,7 +92,8 @@ impl QuadrupedEnv {
     /// speed as slip. A speculative contact that never closes gets no impulse.
     pub(super) fn foot_in_contact(&self, leg: usize) -> bool {
         self.ground.iter().any(|g| {
-            self.narrow_phase
+            self.world
+                .physics()
                 .contact_pair(self.handles.feet[leg], *g)
                 .is_some_and(|p| p.total_impulse_magnitude() > 0.0)
         })
@@ -94,12 +101,13 @@ impl QuadrupedEnv {
 
     /// Whether the multibody's velocities and the base pose are finite and sane.
     pub(super) fn state_is_finite(&self) -> bool {
-        let base = self.sets.bodies[self.handles.base].position();
+        let physics = self.world.physics();
+        let base = physics.bodies[self.handles.base].position();
         if !base.is_finite() || base.translation.length() > 1.0e4 {
             return false;
         }
-        self.sets
-            .multibodies
+        physics
+            .multibody_joints
             .get(self.handles.joints[0])
             .is_none_or(|(mb, _)| {
                 mb.generalized_velocity()
