@@ -1,8 +1,8 @@
 //! The quadruped task: a URDF robot on a rapier multibody with a floating base, PD servos
 //! with a torque-speed line, on flat or rough ground, as a Gymnasium-like [`Env`].
 //!
-//! Build once with [`QuadrupedEnv::new`]; every [`Env::reset`] clones the robot's sets from
-//! the template and adds the scenario's ground (terrain and friction drawn from the seed).
+//! Build once with [`QuadrupedEnv::new`]; every [`Env::reset`] restores the robot's world
+//! exactly as built and adds the scenario's ground (terrain and friction drawn from the seed).
 //! An action is 12 joint position targets, legs in [`LegPosition::ALL`] order, three joints
 //! each from the body outwards. The reward is forward progress (m) of the torso along the
 //! walking direction at reset. A fall (torso roll or pitch past `fall.max_tilt_deg`, or the

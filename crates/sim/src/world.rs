@@ -178,6 +178,21 @@ mod tests {
     }
 
     #[test]
+    fn a_panic_inside_a_step_is_returned_and_restore_recovers_the_world() {
+        let mut fresh = SimWorld::seal(ball_on_slab());
+        let expected = trajectory(&mut fresh, 60);
+        let mut world = SimWorld::seal(ball_on_slab());
+        let physics = world.physics_mut();
+        let ball = physics.bodies.iter().last().map(|(h, _)| h).unwrap();
+        // A joint to a body that is not in the set: rapier indexes the set with it and panics.
+        let absent = RigidBodyHandle::from_raw_parts(99, 0);
+        physics.insert_impulse_joint(ball, absent, FixedJointBuilder::new());
+        assert!(world.step().is_err());
+        world.restore();
+        assert_eq!(trajectory(&mut world, 60), expected);
+    }
+
+    #[test]
     fn restore_undoes_changes_to_the_sets_and_parameters() {
         let mut world = SimWorld::seal(ball_on_slab());
         let before = world.physics().colliders.len();
