@@ -3,6 +3,7 @@
 //! on all threads. `cargo bench --bench helicopter`; throughput is reported per physics step
 //! or per rollout.
 
+use kestrel_config::Validate;
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
@@ -20,13 +21,13 @@ fn env(integrator: Integrator) -> HoverEnv {
         integrator,
         ..HoverEnvConfig::default()
     };
-    HoverEnv::new(&HelicopterBody::bundled(), config).unwrap()
+    HoverEnv::new(&HelicopterBody::bundled(), config.validated().unwrap()).unwrap()
 }
 
 fn task() -> HoverObjective {
     HoverObjective::new(
         HelicopterBody::bundled(),
-        HoverEnvConfig::default(),
+        HoverEnvConfig::default().validated().unwrap(),
         HoverControllerConfig::default(),
     )
     .unwrap()

@@ -3,6 +3,7 @@
 //! a batch of gait rollouts on 1 thread and on all threads, each worker on a reused world.
 //! `cargo bench --bench quadruped`.
 
+use kestrel_config::Validate;
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -16,7 +17,7 @@ use kestrel_tasks::gait::{
 const BATCH: u64 = 4;
 
 fn aibo() -> GaitObjective {
-    let config = QuadrupedConfig::default();
+    let config = QuadrupedConfig::default().validated().unwrap();
     let robot = QuadrupedRobot::aibo(&config).unwrap();
     GaitObjective::new(
         robot,

@@ -11,6 +11,7 @@ use kestrel::sim::helicopter::{
     FlightStatus, HelicopterBody, HoverAction, HoverEnv, HoverEnvConfig, HoverObservation,
 };
 use kestrel::sim::run_episode;
+use kestrel_config::Validate;
 
 /// Position errors ask for a tilt; tilt and rate errors drive the cyclic controls.
 struct Cascade {
@@ -52,8 +53,11 @@ fn mean_return(
 }
 
 fn main() {
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default())
-        .expect("the default config is valid");
+    let mut env = HoverEnv::new(
+        &HelicopterBody::bundled(),
+        HoverEnvConfig::default().validated().unwrap(),
+    )
+    .expect("the default config is valid");
     let mut cascade = Cascade {
         tilt_per_metre: 0.03,
         tilt_per_m_s: 0.06,

@@ -10,6 +10,7 @@
 //! attributes each allocation to the innermost engine or kestrel frame of its backtrace and
 //! requires that none is kestrel's, and that rapier's are about the same number every step.
 
+use kestrel_config::Validate;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -140,7 +141,8 @@ fn resetting_and_stepping_a_warm_hover_env_allocates_nothing() {
         HoverEnvConfig::default(),
         toml::from_str("wind.kind = \"sinusoidal\"").unwrap(),
     ] {
-        let mut env = HoverEnv::new(&HelicopterBody::bundled(), config).unwrap();
+        let mut env =
+            HoverEnv::new(&HelicopterBody::bundled(), config.validated().unwrap()).unwrap();
         fly(&mut env, 0);
         let mut total = 0.0;
         let n = allocations_in(|| {
@@ -158,7 +160,7 @@ fn resetting_and_stepping_a_warm_hover_env_allocates_nothing() {
 fn a_warm_pooled_hover_rollout_allocates_nothing() {
     let task = HoverObjective::new(
         HelicopterBody::bundled(),
-        HoverEnvConfig::default(),
+        HoverEnvConfig::default().validated().unwrap(),
         HoverControllerConfig::default(),
     )
     .unwrap();
@@ -207,7 +209,8 @@ fn stepping_a_warm_quadruped_allocates_nothing_in_kestrel() {
     use kestrel::policies::{GaitController, GaitLocus, Policy};
     use kestrel::sim::quadruped::{QuadrupedConfig, QuadrupedEnv};
     let aibo = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/aibo.urdf");
-    let mut env = QuadrupedEnv::from_urdf(aibo, QuadrupedConfig::default()).unwrap();
+    let mut env =
+        QuadrupedEnv::from_urdf(aibo, QuadrupedConfig::default().validated().unwrap()).unwrap();
     let legs = env.robot().legs.clone();
     let mut gait = GaitController::new(&legs, GaitLocus::default_for(&legs)).unwrap();
     env.set_initial_joints(gait.starting_posture());

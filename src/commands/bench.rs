@@ -20,6 +20,7 @@ pub use mpi::serve;
 
 use std::time::Instant;
 
+use kestrel_config::{Valid, Validate};
 use kestrel_optim::{Evaluator, LocalEvaluator, Objective};
 use kestrel_policies::{HoverController, HoverControllerConfig, WEAK_BASELINE};
 use kestrel_sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig, Integrator};
@@ -71,8 +72,8 @@ struct Round {
 /// What every round measures on: the worlds, objectives and evaluators, built once.
 struct Fixtures {
     threads: usize,
-    hover_config: HoverEnvConfig,
-    quad_config: QuadrupedConfig,
+    hover_config: Valid<HoverEnvConfig>,
+    quad_config: Valid<QuadrupedConfig>,
     hover: HoverObjective,
     direct: HoverEnv,
     pipeline: HoverEnv,
@@ -89,12 +90,13 @@ struct Fixtures {
 impl Fixtures {
     fn new(threads: usize) -> anyhow::Result<Self> {
         let body = HelicopterBody::bundled();
-        let hover_config = HoverEnvConfig::default();
+        let hover_config = HoverEnvConfig::default().validated()?;
         let pipeline_config = HoverEnvConfig {
             integrator: Integrator::Pipeline,
-            ..hover_config.clone()
-        };
-        let quad_config = QuadrupedConfig::default();
+            ..HoverEnvConfig::clone(&hover_config)
+        }
+        .validated()?;
+        let quad_config = QuadrupedConfig::default().validated()?;
         let gait = quad::aibo_objective(&quad_config)?;
         let gait_params = default_gait(gait.robot());
         let mut walker = gait.env();

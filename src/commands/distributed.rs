@@ -6,7 +6,7 @@
 //! the progress and the signals. The other ranks read only the files the config names
 //! (the URDF), at the same paths, and check that they hold what rank 0's hold.
 
-use kestrel_config::ConfigFile;
+use kestrel_config::{ConfigFile, Valid};
 use kestrel_mpi::{Mpi, RankFailure, Session};
 use kestrel_optim::{Evaluator, LocalEvaluator, Objective};
 use kestrel_tasks::{GaitTask, HoverTask, Task};
@@ -175,7 +175,7 @@ fn build<T: Task>(setup: &[u8], threads: Option<u16>) -> anyhow::Result<(T, Loca
         check_same_file(input)?;
     }
     let config: T::Config = setup.config.try_into()?;
-    let task = T::new(config)?;
+    let task = T::new(Valid::new(config)?)?;
     Ok((task, LocalEvaluator::from_pool(thread_pool(threads)?)))
 }
 

@@ -49,7 +49,9 @@ pub fn run_with(args: &GradientArgs, evaluators: &impl Evaluators) -> anyhow::Re
         .into());
     }
     let (config, source) = load::<GradientRunConfig>(&args.config, &args.overrides)?;
-    let task: HoverTask = build_task(config.as_hover(), &source)?;
+    // Derived from the config: checked again as what it is, a hover config.
+    let hover = config.valid_hover().map_err(|e| source.locate(e))?;
+    let task: HoverTask = build_task(hover, &source)?;
     let dir = out_dir(args)?;
     let evaluator = evaluators.for_task(&task, args.threads)?;
     let evaluator = evaluator.as_ref();
@@ -62,7 +64,7 @@ pub fn run_with(args: &GradientArgs, evaluators: &impl Evaluators) -> anyhow::Re
         task.objective(),
         task.space(),
         task.initial(),
-        &config.gradient,
+        &config.part(),
         |row| {
             if !quiet {
                 eprintln!("{}", progress_line(row, started.elapsed().as_secs_f64()));

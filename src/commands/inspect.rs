@@ -4,8 +4,8 @@
 //! and bounds), under the default config or `--config` with its `--set`s; and which rapier3d
 //! the binary simulates with.
 
-use kestrel_config::ConfigKind;
 use kestrel_config::file::{ConfigSource, load, peek_kind};
+use kestrel_config::{ConfigKind, Valid, Validate};
 use kestrel_policies::GAIT_PARAM_NAMES;
 use kestrel_sim::rapier_build::RapierBuild;
 use kestrel_sim::robot_file::{RobotFile, RobotFormat};
@@ -110,8 +110,9 @@ fn derive(task: &GaitTask, config: String) -> Derived {
 }
 
 /// The gait config to derive under (its `[robot]` the file to inspect), and its source
-/// where it was given.
-fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigSource>)> {
+/// where it was given. A `[robot]` replaced by the command line's file is a derived config,
+/// checked again.
+fn gait_config(args: &InspectArgs) -> anyhow::Result<(Valid<GaitConfig>, Option<ConfigSource>)> {
     let Some(path) = &args.config else {
         let urdf = args
             .urdf
@@ -119,7 +120,7 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigS
             .expect("clap requires ROBOT.urdf without --config");
         let mut config = GaitConfig::for_robot(&urdf);
         config.robot = robot_section(urdf);
-        return Ok((config, None));
+        return Ok((config.validated()?, None));
     };
     let kind = peek_kind(path)?;
     if kind != ConfigKind::Gait {
@@ -130,11 +131,18 @@ fn gait_config(args: &InspectArgs) -> anyhow::Result<(GaitConfig, Option<ConfigS
         ))
         .into());
     }
-    let (mut config, source) = load::<GaitConfig>(path, &args.overrides)?;
-    match &args.urdf {
-        Some(path) => config.robot = robot_section(path.clone()),
-        None => check_input_files(&config, &source)?,
-    }
+    let (config, source) = load::<GaitConfig>(path, &args.overrides)?;
+    let config = match &args.urdf {
+        Some(path) => {
+            let mut config = config.into_inner();
+            config.robot = robot_section(path.clone());
+            config.validated().map_err(|e| source.locate(e))?
+        }
+        None => {
+            check_input_files(&*config, &source)?;
+            config
+        }
+    };
     Ok((config, Some(source)))
 }
 
@@ -150,7 +158,7 @@ fn robot_section(path: std::path::PathBuf) -> GaitRobotSection {
 /// The gait task under a given config. A robot it cannot walk is reported as the file it is:
 /// when it was given on the command line, the config's `[robot]` key is not to blame.
 fn task_under(
-    config: GaitConfig,
+    config: Valid<GaitConfig>,
     source: &ConfigSource,
     urdf_given: bool,
 ) -> Result<GaitTask, InputError> {

@@ -3,6 +3,7 @@
 //! the run's speed back.
 
 use crate::common::{kestrel, stderr, summary};
+use kestrel_config::Validate;
 
 use std::path::Path;
 
@@ -129,7 +130,7 @@ fn the_exported_gait_replayed_open_loop_walks_at_the_run_s_speed() {
         let path = out.join(name);
         assert!(printed.contains(&*path.to_string_lossy()), "{printed}");
     }
-    let (mut config, _) = load::<GaitConfig>(&dir.join("config.toml"), &[]).unwrap();
+    let (config, _) = load::<GaitConfig>(&dir.join("config.toml"), &[]).unwrap();
     let task = GaitTask::new(config.clone()).unwrap();
     let gait = read_export(&out, &task);
     // The run's held-out episode (its one eval seed), replayed from the export.
@@ -140,8 +141,9 @@ fn the_exported_gait_replayed_open_loop_walks_at_the_run_s_speed() {
     println!("replayed / run speed = {ratio}");
     assert!((ratio - 1.0).abs() < 0.02, "replayed / run speed = {ratio}");
     // Long enough for the cycle to come round twice, against the gait watched as long.
+    let mut config = config.into_inner();
     config.env.episode_s = gait.cycle_start_s() + 2.5 * gait.cycle_s();
-    let long = GaitTask::new(config).unwrap();
+    let long = GaitTask::new(config.validated().unwrap()).unwrap();
     let watched = long.watch(&read_params(&dir), seed).unwrap().metrics;
     let ratio = replayed_speed(&long, &gait, seed) / f64::from(watched.speed_m_s);
     println!("looped / watched speed = {ratio}");

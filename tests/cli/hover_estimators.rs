@@ -2,6 +2,7 @@
 //! lr-action score agrees with finite differences, and `kestrel hover` runs lr-action.
 
 use crate::common::{kestrel, stderr, summary};
+use kestrel_config::Validate;
 
 use std::path::Path;
 
@@ -46,7 +47,7 @@ fn every_estimator_config_loads_validates_and_names_its_method() {
 fn short_task() -> HoverTask {
     let mut config = HoverConfig::default();
     config.env.episode_steps = 100;
-    HoverTask::new(config).unwrap()
+    HoverTask::new(config.validated().unwrap()).unwrap()
 }
 
 fn estimate(method: Method, episodes: usize, perturbations: usize, iteration: u64) -> Vec<f64> {

@@ -6,6 +6,7 @@
 //! perturbed by up to 3 search scales, clamped into the bounds), each scored on the same
 //! scenario with the episode cut short and at 8 s; the claim is a Spearman rank correlation.
 
+use kestrel_config::Validate;
 use kestrel_optim::{Evaluator, Job, LocalEvaluator, Objective, ScenarioRng};
 use kestrel_tasks::gait::GaitObjectiveSection;
 use kestrel_tasks::{GaitConfig, GaitTask, Task};
@@ -22,7 +23,7 @@ fn task(episode_s: f32) -> GaitTask {
     // The search's episodes are the ones compared (`objective()`), held-out ones alike.
     config.env.episode_s = episode_s;
     config.objective.search_episode_s = episode_s;
-    GaitTask::new(config).unwrap()
+    GaitTask::new(config.validated().unwrap()).unwrap()
 }
 
 /// `n` gaits, half around the default and half around [`LEARNED`], row-major.

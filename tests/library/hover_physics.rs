@@ -21,6 +21,7 @@ use kestrel::sim::helicopter::{
     FlightState, HelicopterBody, HoverAction, HoverEnv, HoverEnvConfig, HoverObservation,
     Integrator, XCellModel,
 };
+use kestrel_config::Validate;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// How a reference advances the state over one substep.
@@ -92,7 +93,11 @@ fn reference_positions(
 }
 
 fn rapier_positions(config: &HoverEnvConfig, steps: usize) -> Vec<Vector3<f64>> {
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), config.clone()).unwrap();
+    let mut env = HoverEnv::new(
+        &HelicopterBody::bundled(),
+        config.clone().validated().unwrap(),
+    )
+    .unwrap();
     let controller = HoverController::weak_baseline();
     let mut obs = env.reset(0);
     (0..steps)
@@ -162,7 +167,8 @@ fn direct_integration_tracks_the_full_pipeline_in_gusts() {
             integrator,
             ..HoverEnvConfig::default()
         };
-        let mut env = HoverEnv::new(&HelicopterBody::bundled(), config).unwrap();
+        let mut env =
+            HoverEnv::new(&HelicopterBody::bundled(), config.validated().unwrap()).unwrap();
         let controller = HoverController::weak_baseline();
         let mut obs = env.reset(7);
         let mut total = 0.0;

@@ -8,6 +8,7 @@
 //! comparisons are of fixed deterministic scenarios (one each; on rough ground, the mean of
 //! four), so the tests cannot flake; they fail only when the physics changes.
 
+use kestrel_config::Validate;
 use std::path::Path;
 
 use kestrel::config::file::load;
@@ -30,7 +31,10 @@ const LEARNED_GAIT: [f64; 12] = [
 /// configs/gait.toml, as users run it.
 fn shipped_config() -> GaitConfig {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/gait.toml");
-    load::<GaitConfig>(&path, &[]).expect("configs/gait.toml").0
+    load::<GaitConfig>(&path, &[])
+        .expect("configs/gait.toml")
+        .0
+        .into_inner()
 }
 
 /// The env section users run: configs/gait.toml's, on one fixed scenario.
@@ -77,14 +81,10 @@ fn run(config: &QuadrupedConfig, params: Option<[f64; 12]>, trot: bool) -> Outco
 
 /// [`run`] on scenario `seed` (the terrain's bumps).
 fn run_on(config: &QuadrupedConfig, params: Option<[f64; 12]>, trot: bool, seed: u64) -> Outcome {
-    let robot = QuadrupedRobot::aibo(config).expect("aibo loads");
+    let valid = config.clone().validated().expect("a valid env");
+    let robot = QuadrupedRobot::aibo(&valid).expect("aibo loads");
     let gait_config = shipped_config();
-    let objective = GaitObjective::new(
-        robot,
-        config.clone(),
-        gait_config.policy,
-        gait_config.objective,
-    );
+    let objective = GaitObjective::new(robot, valid, gait_config.policy, gait_config.objective);
     let params = params.map_or_else(|| default_gait(objective.robot()), Vec::from);
     let mut gait = objective.controller(&params).expect("a valid gait");
     let mut env = objective.env();
@@ -175,7 +175,7 @@ fn ten_second_trot_distance_matches_the_reference() {
     let r = reference(&s);
     // The earlier default gait: 3.5 cm steps at a 0.5 s period (scaled to the Aibo's legs).
     let mut slow: [f64; 12] = {
-        let robot = QuadrupedRobot::aibo(&s).expect("aibo loads");
+        let robot = QuadrupedRobot::aibo(&s.clone().validated().unwrap()).expect("aibo loads");
         default_gait(&robot).try_into().expect("12 parameters")
     };
     slow[6] *= 0.035 / 0.021;

@@ -11,6 +11,7 @@
 //! root Cargo.toml). When kestrel's own simulation changes, record them again that way
 //! (PATCHES.md, "Re-recording the digests"): a mismatch prints the digest measured.
 
+use kestrel_config::Validate;
 use std::path::Path;
 
 use kestrel::config::file::load;
@@ -54,7 +55,10 @@ impl Observer<QuadrupedEnv> for Digest {
 
 fn gait_config() -> GaitConfig {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/gait.toml");
-    load::<GaitConfig>(&path, &[]).expect("configs/gait.toml").0
+    load::<GaitConfig>(&path, &[])
+        .expect("configs/gait.toml")
+        .0
+        .into_inner()
 }
 
 /// The digest of a 2 s episode of `urdf` (the bundled Aibo if `None`) trotting `params` (its
@@ -66,7 +70,9 @@ fn episode_digest(urdf: Option<&str>, params: Option<[f64; 12]>, terrain: Terrai
         terrain,
         friction: [0.85, 0.85],
         ..gait.env
-    };
+    }
+    .validated()
+    .expect("a valid env");
     let robot = match urdf {
         Some(file) => {
             QuadrupedRobot::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(file), &config)

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use crate::{ConfigError, KeyError};
+use crate::{ConfigError, KeyError, Valid, Validate};
 
 /// What a config file is for: its top-level `task` key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -101,8 +101,9 @@ fn is_dotted_key(key: &str) -> bool {
         })
 }
 
-/// What a config type does after parsing: resolve its paths and check its values.
-pub trait ConfigFile: DeserializeOwned + Serialize {
+/// What a config type does after parsing: resolve its paths and check its values (its
+/// [`Validate`] impl, which checks every section).
+pub trait ConfigFile: DeserializeOwned + Serialize + Validate {
     /// What this config type is for.
     const KIND: ConfigKind;
 
@@ -112,9 +113,6 @@ pub trait ConfigFile: DeserializeOwned + Serialize {
     /// Makes relative paths absolute: `base` is the config file's directory; paths whose
     /// key `is_overridden` came from an override and stay relative to the current directory.
     fn resolve_paths(&mut self, _base: &Path, _is_overridden: &dyn Fn(&str) -> bool) {}
-
-    /// Checks every value, naming the key of the first bad one.
-    fn validate(&self) -> Result<(), KeyError>;
 
     /// Files the config names, by dotted key (a URDF): checked to exist before a run starts
     /// and fingerprinted by its checkpoint.
@@ -316,7 +314,7 @@ fn locate(text: &str, key: &str) -> Option<usize> {
 pub fn load<T: ConfigFile>(
     path: &Path,
     overrides: &[Override],
-) -> Result<(T, ConfigSource), ConfigError> {
+) -> Result<(Valid<T>, ConfigSource), ConfigError> {
     let text = read(path)?;
     // Parse the file alone first: its mistakes get line and column.
     let mut config: T = deserialize(path, &text)?;
@@ -343,7 +341,7 @@ pub fn load<T: ConfigFile>(
     }
     let base = path.parent().unwrap_or(Path::new("."));
     config.resolve_paths(base, &|key| source.is_overridden(key));
-    config.validate().map_err(|e| source.locate(e))?;
+    let config = Valid::new(config).map_err(|e| source.locate(e))?;
     Ok((config, source))
 }
 

@@ -4,7 +4,8 @@
 //! [`KeyError`]: the dotted key, what was expected, and (once a file has been read) where
 //! the value came from. The [`file`] module reads a TOML file, applies `--set`-style
 //! [`Override`]s, and locates every mistake at `FILE:LINE:COLUMN`, so the command line and
-//! the Python package report bad input alike.
+//! the Python package report bad input alike. A section is checked once, where it is built,
+//! into a [`Valid`] value that the code downstream takes without checking it again.
 //!
 //! ```
 //! use kestrel_config::{KeyError, check};
@@ -21,9 +22,11 @@
 pub mod check;
 mod error;
 pub mod file;
+mod valid;
 
 pub use error::{ConfigError, KeyError};
 pub use file::{ConfigFile, ConfigKind, ConfigSource, Override};
+pub use valid::{Covers, Valid, Validate};
 
 // The README's examples run as doctests, so that what crates.io shows compiles.
 #[cfg(doctest)]

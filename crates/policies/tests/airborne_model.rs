@@ -4,6 +4,7 @@
 //! full pipeline (`env.integrator = "pipeline"`) integrates a lone body slightly differently
 //! (1.4e-3 m apart after 60 s), which is why the analytic gradient requires `"direct"`.
 
+use kestrel_config::Validate;
 use kestrel_policies::{
     GenericHoverPolicy, HoverClass, HoverControllerConfig, HoverPolicy, INTEGRAL_INITIAL,
     WEAK_BASELINE,
@@ -40,7 +41,11 @@ fn fly_both(case: &Case) -> (Ended, Ended) {
         HoverClass::Lecture12 => &WEAK_BASELINE[..],
         HoverClass::Integral15 => &INTEGRAL_INITIAL[..],
     };
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), env_config.clone()).unwrap();
+    let mut env = HoverEnv::new(
+        &HelicopterBody::bundled(),
+        env_config.clone().validated().unwrap(),
+    )
+    .unwrap();
     let model = env.airborne_model();
     let mut policy = HoverPolicy::new(params, controller.clone(), env_config.control_period_s);
     let rapier = run_episode(&mut env, case.seed, &mut policy, &mut ());
@@ -114,7 +119,8 @@ fn after_60_s_the_generic_model_is_where_rapier_is_to_f32_rounding() {
 fn a_crash_ends_both_at_the_same_step_with_the_same_penalty() {
     // Full collective from the start: the helicopter climbs out of the crash box.
     let env_config = HoverEnvConfig::default();
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), env_config).unwrap();
+    let mut env =
+        HoverEnv::new(&HelicopterBody::bundled(), env_config.validated().unwrap()).unwrap();
     let model = env.airborne_model();
     env.reset(9);
     let mut rapier_return = 0.0;

@@ -1,6 +1,7 @@
 //! The renderer draws the robots as the scene describes them, follows them, and refuses
 //! what it cannot draw.
 
+use kestrel_config::Validate;
 use kestrel_render::{RenderError, Renderer};
 use kestrel_sim::Env;
 use kestrel_sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig};
@@ -23,7 +24,7 @@ fn shaded_pixels(rgb: &[u8], color: [u8; 3]) -> usize {
 }
 
 fn aibo() -> QuadrupedEnv {
-    let config = QuadrupedConfig::default();
+    let config = QuadrupedConfig::default().validated().unwrap();
     let mut env = QuadrupedEnv::new(QuadrupedRobot::aibo(&config).unwrap(), config).unwrap();
     env.reset(0);
     env
@@ -89,7 +90,7 @@ fn the_camera_follows_the_robot_over_a_grid_that_stays_put() {
 #[test]
 fn the_helicopter_is_drawn_and_its_attitude_shows() {
     let body = HelicopterBody::bundled();
-    let mut env = HoverEnv::new(&body, HoverEnvConfig::default()).unwrap();
+    let mut env = HoverEnv::new(&body, HoverEnvConfig::default().validated().unwrap()).unwrap();
     env.reset(3);
     let mut renderer = Renderer::new(&hover_scene(&body), 120, 90).unwrap();
     let level = renderer.render(&hover_poses(&env)).unwrap().to_vec();

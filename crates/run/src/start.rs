@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use kestrel_config::file::load;
-use kestrel_config::{ConfigFile, ConfigSource, Override};
+use kestrel_config::{ConfigFile, ConfigSource, Override, Valid};
 use kestrel_optim::{Method, Search};
 use kestrel_tasks::{Task, TaskError};
 
@@ -33,7 +33,7 @@ pub(crate) fn start<T: Task>(
     force: bool,
 ) -> Result<Prepared<T>, RunError> {
     let (config, source) = load::<T::Config>(path, overrides).map_err(InputError::from)?;
-    let inputs = fingerprint_inputs(&config, &source)?;
+    let inputs = fingerprint_inputs(&*config, &source)?;
     let task: T = build_task(config.clone(), &source)?;
     check_method(&task, &source)?;
     let search = Search::new(
@@ -84,7 +84,10 @@ pub fn check_input_files<C: ConfigFile>(
 }
 
 /// The task for `config`, its config errors located in the config's `source`.
-pub fn build_task<T: Task>(config: T::Config, source: &ConfigSource) -> Result<T, InputError> {
+pub fn build_task<T: Task>(
+    config: Valid<T::Config>,
+    source: &ConfigSource,
+) -> Result<T, InputError> {
     T::new(config).map_err(|e| task_error(e, source))
 }
 
@@ -187,9 +190,10 @@ pub(crate) fn resume<T: Task>(
         let key = e.path().to_string();
         damaged(format!("key `config.{key}`: {}", e.into_inner()))
     })?;
-    run_config
-        .validate()
-        .map_err(|e| damaged(format!("key `config.{}` {}", e.key, e.expected)))?;
+    let run_config = Valid::new(run_config).map_err(|e| {
+        let e = e.within("config");
+        damaged(format!("key `{}` {}", e.key, e.expected))
+    })?;
     check_same_config::<T>(&checkpoint, dir, config, overrides)?;
     checkpoint.check_inputs(dir)?;
 

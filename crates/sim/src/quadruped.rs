@@ -8,6 +8,41 @@
 //! walking direction at reset. A fall (torso roll or pitch past `fall.max_tilt_deg`, or the
 //! hips below `fall.min_height_m`) or a divergence (NaN) terminates the episode; it never
 //! panics.
+//!
+//! The config is checked once, where it is built, into a [`Valid`](kestrel_config::Valid)
+//! [`QuadrupedConfig`]; the robot's loaders and the env take only that, and check nothing
+//! again:
+//!
+//! ```
+//! use kestrel_config::Validate;
+//! use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
+//!
+//! let config = QuadrupedConfig { episode_s: 0.5, ..QuadrupedConfig::default() };
+//! let config = config.validated().unwrap();
+//! let robot = QuadrupedRobot::aibo(&config).unwrap();
+//! let env = QuadrupedEnv::new(robot, config).unwrap();
+//! assert_eq!(env.config().episode_s, 0.5);
+//!
+//! let bad = QuadrupedConfig { dt: 0.0, ..QuadrupedConfig::default() };
+//! assert_eq!(bad.validated().unwrap_err().key, "dt");
+//! ```
+//!
+//! A config that has not been checked does not reach them:
+//!
+//! ```compile_fail
+//! use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
+//!
+//! let robot = QuadrupedRobot::aibo(&QuadrupedConfig { dt: 0.0, ..QuadrupedConfig::default() });
+//! ```
+//!
+//! ```compile_fail
+//! use kestrel_config::Validate;
+//! use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
+//!
+//! let valid = QuadrupedConfig::default().validated().unwrap();
+//! let robot = QuadrupedRobot::aibo(&valid).unwrap();
+//! let env = QuadrupedEnv::new(robot, QuadrupedConfig { dt: 0.0, ..QuadrupedConfig::default() });
+//! ```
 
 mod bodies;
 mod build;
@@ -20,7 +55,6 @@ mod servo;
 mod state;
 mod travel;
 
-use kestrel_config::KeyError;
 use rapier3d::math::Real;
 use rapier3d::prelude::JointAxis;
 
@@ -50,9 +84,6 @@ pub enum QuadrupedError {
     /// The URDF is bad or not a usable quadruped.
     #[error(transparent)]
     Urdf(#[from] UrdfError),
-    /// A config value is out of range (keys relative to the quadruped's section).
-    #[error("quadruped config: {0}")]
-    Config(#[from] KeyError),
 }
 
 /// What the controller sees after each step. Fixed-size: no allocation per step.

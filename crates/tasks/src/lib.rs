@@ -21,6 +21,7 @@
 //! The command line drives both through the one [`Task`] trait; so can your code:
 //!
 //! ```
+//! use kestrel_config::Validate;
 //! use kestrel_optim::{LocalEvaluator, Search};
 //! use kestrel_tasks::{HoverConfig, HoverTask, Task};
 //!
@@ -32,7 +33,8 @@
 //!     iterations = 2
 //!     episodes = 2
 //! "#).unwrap();
-//! let task = HoverTask::new(config).unwrap();
+//! // Checked once, here, with every mistake's key; the task takes only a checked config.
+//! let task = HoverTask::new(config.validated().unwrap()).unwrap();
 //! let evaluator = LocalEvaluator::new(2).unwrap();
 //! let mut search = Search::new(
 //!     task.search_config().clone(),

@@ -3,7 +3,7 @@
 
 use std::fmt::{Debug, Display};
 
-use kestrel_config::ConfigFile;
+use kestrel_config::{ConfigFile, Valid};
 use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig, SeedStreams};
 use serde::Serialize;
 
@@ -28,11 +28,32 @@ pub trait Task: Sized + Sync {
     /// One episode recorded for trajectory.csv, the plots and the replay.
     type Watched: Watched;
 
-    /// Builds the task from a config: validates it and loads the robot, once.
-    fn new(config: Self::Config) -> Result<Self, TaskError>;
+    /// Builds the task from a config checked where it was built (read by
+    /// [`kestrel_config::file::load`], or [`Valid::new`]): loads the robot, once. What is
+    /// left to refuse is what the config alone cannot say (a robot file that does not load).
+    ///
+    /// A config that has not been checked does not reach it:
+    ///
+    /// ```compile_fail
+    /// use kestrel_tasks::{HoverConfig, HoverTask, Task};
+    ///
+    /// let mut config = HoverConfig::default();
+    /// config.env.substeps = 0;
+    /// let task = HoverTask::new(config);
+    /// ```
+    ///
+    /// ```
+    /// use kestrel_config::Validate;
+    /// use kestrel_tasks::HoverConfig;
+    ///
+    /// let mut config = HoverConfig::default();
+    /// config.env.substeps = 0;
+    /// assert_eq!(config.validated().unwrap_err().key, "env.substeps");
+    /// ```
+    fn new(config: Valid<Self::Config>) -> Result<Self, TaskError>;
 
     /// The config it was built from.
-    fn config(&self) -> &Self::Config;
+    fn config(&self) -> &Valid<Self::Config>;
 
     /// The config's `[search]`.
     fn search_config(&self) -> &SearchConfig;

@@ -6,6 +6,7 @@
 
 use std::time::Instant;
 
+use kestrel_config::Validate;
 use kestrel_mpi::{Mpi, MpiEvaluator, MpiStats, Session};
 use kestrel_optim::{Evaluator, LocalEvaluator, Objective, Search};
 use kestrel_sim::quadruped::QuadrupedRobot;
@@ -31,10 +32,10 @@ impl Tasks {
     fn new() -> anyhow::Result<Self> {
         let mut hover: HoverConfig = toml::from_str(HOVER_CONFIG)?;
         hover.robot.urdf = None;
-        let gait: GaitConfig = toml::from_str(GAIT_CONFIG)?;
-        let robot = QuadrupedRobot::aibo(&gait.env)?;
+        let gait = toml::from_str::<GaitConfig>(GAIT_CONFIG)?.validated()?;
+        let robot = QuadrupedRobot::aibo(&gait.part())?;
         Ok(Self {
-            hover: HoverTask::new(hover)?,
+            hover: HoverTask::new(hover.validated()?)?,
             gait: GaitTask::with_robot(gait, robot)?,
         })
     }

@@ -4,6 +4,7 @@
 
 use std::time::Instant;
 
+use kestrel_config::{Valid, Validate};
 use kestrel_optim::{Evaluator, Search};
 use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::run_episode;
@@ -13,7 +14,7 @@ use kestrel_tasks::gait::{
 use kestrel_tasks::{GaitTask, Task};
 
 /// The gait objective of the bundled Aibo under `config`, scored as `kestrel gait` scores.
-pub fn aibo_objective(config: &QuadrupedConfig) -> anyhow::Result<GaitObjective> {
+pub fn aibo_objective(config: &Valid<QuadrupedConfig>) -> anyhow::Result<GaitObjective> {
     let robot = QuadrupedRobot::aibo(config)?;
     Ok(GaitObjective::new(
         robot,
@@ -82,8 +83,8 @@ pub const TARGET_SPEED_M_S: f64 = 0.43;
 /// return; its speed is measured again, on the same scenarios (the same rollouts), with
 /// the clock stopped.
 pub fn seconds_to_target(evaluator: &dyn Evaluator) -> anyhow::Result<Option<(f64, u64)>> {
-    let config: GaitConfig = toml::from_str(GAIT_CONFIG)?;
-    let robot = QuadrupedRobot::aibo(&config.env)?;
+    let config = toml::from_str::<GaitConfig>(GAIT_CONFIG)?.validated()?;
+    let robot = QuadrupedRobot::aibo(&config.part())?;
     seconds_to_target_of(&GaitTask::with_robot(config, robot)?, evaluator)
 }
 

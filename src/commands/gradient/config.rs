@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use kestrel_config::file::resolve;
-use kestrel_config::{ConfigFile, ConfigKind, KeyError};
+use kestrel_config::{ConfigFile, ConfigKind, Covers, KeyError, Valid, Validate};
 use kestrel_optim::study::StudyConfig;
 use kestrel_policies::HoverControllerConfig;
 use kestrel_sim::helicopter::HoverEnvConfig;
@@ -51,6 +51,18 @@ impl GradientRunConfig {
             ..HoverConfig::default()
         }
     }
+
+    /// [`as_hover`](Self::as_hover), checked as the hover config it is: a hover error's key
+    /// is named as in this config (`theta.NAME` where hover says `initial.NAME`).
+    pub fn valid_hover(&self) -> Result<Valid<HoverConfig>, KeyError> {
+        self.as_hover().validated().map_err(|mut e| {
+            // hover calls the point `initial`; here it is `theta`.
+            if let Some(name) = e.key.strip_prefix("initial.") {
+                e.key = format!("theta.{name}");
+            }
+            e
+        })
+    }
 }
 
 impl ConfigFile for GradientRunConfig {
@@ -65,15 +77,18 @@ impl ConfigFile for GradientRunConfig {
             resolve(urdf, "robot.urdf", base, is_overridden);
         }
     }
+}
 
+impl Validate for GradientRunConfig {
     fn validate(&self) -> Result<(), KeyError> {
-        self.as_hover().validate().map_err(|mut e| {
-            // hover calls the point `initial`; here it is `theta`.
-            if let Some(name) = e.key.strip_prefix("initial.") {
-                e.key = format!("theta.{name}");
-            }
-            e
-        })?;
-        self.gradient.validate()
+        self.valid_hover()?;
+        self.gradient.validate().map_err(|e| e.within("gradient"))
+    }
+}
+
+/// `validate` checks `[gradient]` with its own check, unconditionally.
+impl Covers<StudyConfig> for GradientRunConfig {
+    fn part(&self) -> &StudyConfig {
+        &self.gradient
     }
 }

@@ -141,7 +141,7 @@ fn signal_note(signal: Signal) -> String {
 mod tests {
     //! The driver with a task of its own: nothing in it is hover's or gait's.
     use super::*;
-    use kestrel_config::{ConfigFile, ConfigKind, KeyError};
+    use kestrel_config::{ConfigFile, ConfigKind, KeyError, Valid, Validate};
     use kestrel_optim::{
         EvaluatorError, Objective, ParamSpace, Rollout, RolloutStatus, SearchConfig,
     };
@@ -163,6 +163,9 @@ mod tests {
         fn kind(&self) -> ConfigKind {
             self.task
         }
+    }
+
+    impl Validate for ToyConfig {
         fn validate(&self) -> Result<(), KeyError> {
             self.search.validate_for(2).map_err(|e| e.within("search"))
         }
@@ -186,7 +189,7 @@ mod tests {
     }
 
     struct Toy {
-        config: ToyConfig,
+        config: Valid<ToyConfig>,
         space: ParamSpace,
     }
 
@@ -238,13 +241,13 @@ mod tests {
         type Evaluation = ToyEvaluation;
         type Watched = ToyWatched;
 
-        fn new(config: ToyConfig) -> Result<Self, TaskError> {
+        fn new(config: Valid<ToyConfig>) -> Result<Self, TaskError> {
             Ok(Self {
                 config,
                 space: ParamSpace::unit(2),
             })
         }
-        fn config(&self) -> &ToyConfig {
+        fn config(&self) -> &Valid<ToyConfig> {
             &self.config
         }
         fn search_config(&self) -> &SearchConfig {

@@ -3,7 +3,7 @@
 use super::budget::{geometric_range, layout};
 use super::cost;
 use crate::{Method, Seeding};
-use kestrel_config::KeyError;
+use kestrel_config::{KeyError, Validate};
 use serde::{Deserialize, Serialize};
 
 /// What to study. Every key has a default; unknown keys are rejected.
@@ -114,26 +114,28 @@ impl StudyConfig {
         }
         total
     }
+}
 
-    /// Check the values; errors name the key under `gradient.`.
-    pub fn validate(&self) -> Result<(), KeyError> {
-        let key = |k: &str| format!("gradient.{k}");
+impl Validate for StudyConfig {
+    /// Check the values; errors name the key relative to the study's section (a
+    /// gradient config's `[gradient]`).
+    fn validate(&self) -> Result<(), KeyError> {
         if self.estimators.is_empty() {
-            return Err(KeyError::new(key("estimators"), "must not be empty"));
+            return Err(KeyError::new("estimators", "must not be empty"));
         }
         if self.estimators.contains(&Method::KohlStone) {
             return Err(KeyError::new(
-                key("estimators"),
+                "estimators",
                 "must not contain `kohl-stone` (its step is not a gradient estimate); use \
                  forward, central, regression, lr-action, lr-parameter or analytic",
             ));
         }
         if self.seedings.is_empty() {
-            return Err(KeyError::new(key("seedings"), "must not be empty"));
+            return Err(KeyError::new("seedings", "must not be empty"));
         }
         if self.min_rollouts == 0 || self.min_rollouts > self.max_rollouts {
             return Err(KeyError::new(
-                key("min_rollouts"),
+                "min_rollouts",
                 format!(
                     "must be at least 1 and at most max_rollouts {} (got {})",
                     self.max_rollouts, self.min_rollouts
@@ -141,10 +143,10 @@ impl StudyConfig {
             ));
         }
         if self.budgets == 0 {
-            return Err(KeyError::new(key("budgets"), "must be at least 1"));
+            return Err(KeyError::new("budgets", "must be at least 1"));
         }
         if self.repetitions < 2 {
-            return Err(KeyError::new(key("repetitions"), "must be at least 2"));
+            return Err(KeyError::new("repetitions", "must be at least 2"));
         }
         for (name, grid) in [
             ("eps_grid", &self.eps_grid),
@@ -152,23 +154,20 @@ impl StudyConfig {
         ] {
             if grid.is_empty() || grid.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
                 return Err(KeyError::new(
-                    key(name),
+                    name,
                     "must be a non-empty list of values > 0",
                 ));
             }
         }
         if self.reference_episodes < 2 {
-            return Err(KeyError::new(
-                key("reference_episodes"),
-                "must be at least 2",
-            ));
+            return Err(KeyError::new("reference_episodes", "must be at least 2"));
         }
         if !(self.reference_eps.is_finite() && self.reference_eps > 0.0) {
-            return Err(KeyError::new(key("reference_eps"), "must be > 0"));
+            return Err(KeyError::new("reference_eps", "must be > 0"));
         }
         if let Some(c) = self.analytic_cost.filter(|c| !(c.is_finite() && *c > 0.0)) {
             return Err(KeyError::new(
-                key("analytic_cost"),
+                "analytic_cost",
                 format!("must be > 0 rollouts per gradient (got {c}); unset, it is measured"),
             ));
         }

@@ -29,6 +29,7 @@ pub use reference::{Reference, ReferenceAgreement, analytic_reference, reference
 
 use crate::{Differentiable, Evaluator, Method, Objective, OptimError, ParamSpace, Seeding};
 use crate::{SeedStreams, seeding::is_held_out_seed};
+use kestrel_config::Valid;
 use rows::Study;
 use serde::{Deserialize, Serialize};
 
@@ -102,6 +103,7 @@ pub struct StudyReport {
 /// Run the study at `theta`.
 ///
 /// ```
+/// use kestrel_config::Validate;
 /// use kestrel_optim::prelude::*;
 /// use kestrel_optim::study::{run_study, StudyConfig};
 /// use kestrel_optim::testing::NoisyQuadratic;
@@ -113,7 +115,9 @@ pub struct StudyReport {
 ///     min_rollouts: 2, max_rollouts: 64, budgets: 3, repetitions: 4,
 ///     reference_episodes: 200,
 ///     ..StudyConfig::default()
-/// };
+/// }
+/// .validated()
+/// .unwrap();
 /// let eval = LocalEvaluator::new(1).unwrap();
 /// let report = run_study(&eval, &objective, &ParamSpace::unit(1), &[0.0], &config).unwrap();
 /// assert_eq!(report.reference.estimator, Method::Analytic);
@@ -125,7 +129,7 @@ pub fn run_study(
     objective: &dyn Objective,
     space: &ParamSpace,
     theta: &[f64],
-    config: &StudyConfig,
+    config: &Valid<StudyConfig>,
 ) -> Result<StudyReport, OptimError> {
     run_study_with_progress(eval, objective, space, theta, config, |_| {})
 }
@@ -137,13 +141,12 @@ pub fn run_study_with_progress<F>(
     objective: &dyn Objective,
     space: &ParamSpace,
     theta: &[f64],
-    config: &StudyConfig,
+    config: &Valid<StudyConfig>,
     mut progress: F,
 ) -> Result<StudyReport, OptimError>
 where
     F: FnMut(&StudyRow),
 {
-    config.validate()?;
     if config.estimators.contains(&Method::LrAction) && objective.as_exploring().is_none() {
         return Err(OptimError::NotExploring);
     }

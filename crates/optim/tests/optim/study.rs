@@ -3,6 +3,7 @@
 // Coordinate-by-coordinate checks read clearest indexed by the coordinate.
 #![allow(clippy::needless_range_loop)]
 
+use kestrel_config::Validate;
 use kestrel_optim::prelude::*;
 use kestrel_optim::study::{
     NOT_DIFFERENTIABLE, StudyConfig, StudyReport, StudyRow, run_study, run_study_with_progress,
@@ -44,7 +45,9 @@ fn study_reproduces_the_lectures_rates_on_the_lq_system() {
         eps_grid: (0..13).map(|i| 0.005 * 1.5f64.powi(i)).collect(),
         seed: 4,
         ..StudyConfig::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let eval = LocalEvaluator::new(2).unwrap();
     let report = run_study(&eval, &lq, &space, &theta, &config).unwrap();
     for r in &report.rows {
@@ -142,7 +145,9 @@ fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
         eps_grid: vec![0.01, 0.1],
         reference_episodes: 50,
         ..StudyConfig::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let eval = LocalEvaluator::new(2).unwrap();
     let mut seen = 0;
     let report = run_study_with_progress(
@@ -172,7 +177,7 @@ fn planned_rollouts_is_what_a_study_runs_and_progress_sees_every_row() {
         bad.validate()
             .unwrap_err()
             .to_string()
-            .starts_with("key `gradient.estimators`")
+            .starts_with("key `estimators`")
     );
 }
 
@@ -191,7 +196,9 @@ fn analytic_study(objective: &dyn Objective, cost: f64) -> StudyReport {
         analytic_cost: Some(cost),
         seed: 2,
         ..StudyConfig::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let eval = LocalEvaluator::new(2).unwrap();
     run_study(
         &eval,
@@ -316,7 +323,9 @@ fn without_an_exact_gradient_analytic_is_skipped_with_the_reason() {
         repetitions: 2,
         reference_episodes: 50,
         ..StudyConfig::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let eval = LocalEvaluator::new(1).unwrap();
     let space = ParamSpace::unit(3);
     let report = run_study(&eval, &Opaque, &space, &[0.5, 0.5, 0.0], &config).unwrap();

@@ -1,6 +1,7 @@
 //! Hand checks, run on demand: `cargo test -p kestrel-policies --test policies gait_explore
 //! -- --ignored --nocapture`. They print speeds of hand-chosen gaits and rollout cost.
 
+use kestrel_config::Validate;
 use kestrel_policies::gait::{GaitController, GaitLocus};
 use kestrel_sim::quadruped::{EpisodeMetrics, Gain, QuadrupedConfig, QuadrupedEnv};
 use kestrel_sim::run_episode;
@@ -45,7 +46,7 @@ fn grid() {
         armature,
         ..Default::default()
     };
-    let mut env = QuadrupedEnv::from_urdf(aibo(), config).unwrap();
+    let mut env = QuadrupedEnv::from_urdf(aibo(), config.validated().unwrap()).unwrap();
     let base = GaitLocus::default();
     for period in [0.3f32, 0.5] {
         for len in [0.04f32, 0.08, 0.1] {
@@ -89,7 +90,7 @@ fn sweep(label: &str, locus: GaitLocus, base: &QuadrupedConfig) {
     }
     let mut line = format!("{label}:");
     for (name, c) in settings {
-        let mut env = QuadrupedEnv::from_urdf(aibo(), c).unwrap();
+        let mut env = QuadrupedEnv::from_urdf(aibo(), c.validated().unwrap()).unwrap();
         let (mut min, mut falls, mut slip) = (f32::INFINITY, 0, 0.0);
         for seed in 0..3 {
             let (m, _) = walk(&mut env, locus, seed);
@@ -199,7 +200,7 @@ fn rollout_cost() {
             solver_iterations: iters,
             ..config_from_env()
         };
-        let mut env = QuadrupedEnv::from_urdf(aibo(), c.clone()).unwrap();
+        let mut env = QuadrupedEnv::from_urdf(aibo(), c.clone().validated().unwrap()).unwrap();
         let _ = walk(&mut env, GaitLocus::default(), 0);
         let n = 10;
         let start = std::time::Instant::now();

@@ -1,5 +1,6 @@
 //! Leg IK from URDF chains: the foot reaches its target within 1 mm across the workspace.
 
+use kestrel_config::Validate;
 use kestrel_policies::gait::{GaitController, GaitLocus};
 use kestrel_policies::ik::LegIk;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
@@ -12,7 +13,7 @@ fn robot(path: &str) -> QuadrupedRobot {
     // Corpus files carry placeholder or zero servo limits; IK does not care.
     c.servo.effort_nm = Some(1.0);
     c.servo.velocity_rad_s = Some(6.0);
-    QuadrupedRobot::load(path, &c).unwrap()
+    QuadrupedRobot::load(path, &c.validated().unwrap()).unwrap()
 }
 
 fn aibo() -> String {

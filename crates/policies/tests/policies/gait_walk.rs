@@ -1,6 +1,7 @@
 //! The default gait walking in simulation, on the project's Aibo and the corpus ERS-7 (a
 //! third-party file: that test skips, saying so, where `KESTREL_TEST_DATA` is unset).
 
+use kestrel_config::Validate;
 use kestrel_policies::gait::{GaitController, GaitLocus};
 use kestrel_sim::quadruped::{EpisodeMetrics, QuadrupedConfig, QuadrupedEnv};
 use kestrel_sim::run_episode;
@@ -15,7 +16,7 @@ fn walk(
     locus: Option<GaitLocus>,
     seed: u64,
 ) -> EpisodeMetrics {
-    let mut env = QuadrupedEnv::from_urdf(path, config).unwrap();
+    let mut env = QuadrupedEnv::from_urdf(path, config.validated().unwrap()).unwrap();
     let legs = env.robot().legs.clone();
     let locus = locus.unwrap_or_else(|| GaitLocus::default_for(&legs));
     let mut gait = GaitController::new(&legs, locus).unwrap();
@@ -47,7 +48,8 @@ fn default_gait_walks_forward_on_ers7() {
     };
     // Its servo values (1000 N m, 0.5 rad/s, damping 10000) and inertias (1 kg m^2 on 0.1 kg
     // links) are placeholders: the default config replaces them, with warnings.
-    let env = QuadrupedEnv::from_urdf(&ers7, QuadrupedConfig::default()).unwrap();
+    let env =
+        QuadrupedEnv::from_urdf(&ers7, QuadrupedConfig::default().validated().unwrap()).unwrap();
     let w = env.warnings().join("\n");
     assert!(w.contains("placeholder") && w.contains("recomputed"), "{w}");
     let m = walk(ers7.to_str().unwrap(), QuadrupedConfig::default(), None, 0);

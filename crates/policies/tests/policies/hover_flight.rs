@@ -1,5 +1,6 @@
 //! The weak baseline flown on the rapier helicopter reproduces the published figures.
 
+use kestrel_config::Validate;
 use kestrel_policies::HoverController;
 use kestrel_sim::helicopter::{FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig};
 use kestrel_sim::{Env, run_episode};
@@ -10,7 +11,11 @@ fn episode_return(env: &mut HoverEnv, controller: &HoverController, seed: u64) -
 
 #[test]
 fn weak_baseline_scores_about_minus_101_over_60_s_and_never_crashes() {
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default()).unwrap();
+    let mut env = HoverEnv::new(
+        &HelicopterBody::bundled(),
+        HoverEnvConfig::default().validated().unwrap(),
+    )
+    .unwrap();
     let controller = HoverController::weak_baseline();
     let returns: Vec<f64> = (0..20)
         .map(|seed| {
@@ -26,7 +31,11 @@ fn weak_baseline_scores_about_minus_101_over_60_s_and_never_crashes() {
 
 #[test]
 fn doing_nothing_crashes_and_pays_the_penalty() {
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default()).unwrap();
+    let mut env = HoverEnv::new(
+        &HelicopterBody::bundled(),
+        HoverEnvConfig::default().validated().unwrap(),
+    )
+    .unwrap();
     env.reset(1);
     let mut total = 0.0;
     loop {

@@ -1,5 +1,6 @@
 //! The integral class holds station in a steady wind, where the lecture's class cannot.
 
+use kestrel_config::Validate;
 use kestrel_policies::{
     HoverClass, HoverControllerConfig, HoverPolicy, INTEGRAL_INITIAL, WEAK_BASELINE,
 };
@@ -30,7 +31,11 @@ fn late_errors(class: HoverClass, params: &[f64], seeds: std::ops::Range<u64>) -
     let mut config = HoverEnvConfig::default();
     config.gusts.scale = 0.0;
     config.wind.kind = WindKind::Constant;
-    let mut env = HoverEnv::new(&HelicopterBody::bundled(), config.clone()).unwrap();
+    let mut env = HoverEnv::new(
+        &HelicopterBody::bundled(),
+        config.clone().validated().unwrap(),
+    )
+    .unwrap();
     let controller = HoverControllerConfig {
         class,
         ..HoverControllerConfig::default()

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use kestrel_config::file::load;
+use kestrel_config::{Valid, Validate};
 use kestrel_sim::helicopter::{
     FlightStatus, HelicopterBody, HoverEnv, HoverEnvConfig, HoverOutcome,
 };
@@ -23,7 +24,7 @@ use crate::errors::value_error;
 #[derive(Clone)]
 pub struct HoverSettings {
     pub body: HelicopterBody,
-    pub config: HoverEnvConfig,
+    pub config: Valid<HoverEnvConfig>,
 }
 
 /// The published observation's clip bounds, in observation order: body velocity (m/s),
@@ -45,6 +46,7 @@ impl Sim for HoverEnv {
         let (base, config_urdf) = match config {
             Some(path) => {
                 let (c, _) = load::<HoverConfig>(&path, &[]).map_err(value_error)?;
+                let c = c.into_inner();
                 (c.env, c.robot.urdf)
             }
             None => (HoverEnvConfig::default(), None),
@@ -53,9 +55,10 @@ impl Sim for HoverEnv {
         if let Some(env) = env {
             convert::merge(&mut table, convert::to_table(env)?);
         }
+        // `env` overrides derive a config from the file's: checked here, once.
         let config: HoverEnvConfig = convert::section("env", table)?;
-        config
-            .validate()
+        let config = config
+            .validated()
             .map_err(|e| value_error(e.within("env")))?;
         let body = match urdf.or(config_urdf) {
             Some(path) => HelicopterBody::from_file(&path)

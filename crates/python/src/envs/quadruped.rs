@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use kestrel_config::file::load;
+use kestrel_config::{Valid, Validate};
 use kestrel_sim::quadruped::{
     EpisodeMetrics, QuadrupedConfig, QuadrupedEnv, QuadrupedError, QuadrupedRobot,
 };
@@ -24,7 +25,7 @@ use crate::errors::value_error;
 #[derive(Clone)]
 pub struct QuadrupedSettings {
     pub robot: QuadrupedRobot,
-    pub config: QuadrupedConfig,
+    pub config: Valid<QuadrupedConfig>,
 }
 
 /// Observation layout: joint positions, joint velocities, torso orientation (x, y, z, w),
@@ -33,10 +34,7 @@ const JOINTS: usize = 12;
 const ORIENTATION: std::ops::Range<usize> = 24..28;
 
 fn robot_error(e: QuadrupedError) -> PyErr {
-    match e {
-        QuadrupedError::Config(e) => value_error(e.within("env")),
-        other => value_error(format!("{other} (key `robot.urdf` or `robot.mjcf`)")),
-    }
+    value_error(format!("{e} (key `robot.urdf` or `robot.mjcf`)"))
 }
 
 impl Sim for QuadrupedEnv {
@@ -54,6 +52,7 @@ impl Sim for QuadrupedEnv {
         let (base, config_urdf) = match config {
             Some(path) => {
                 let (c, _) = load::<GaitConfig>(&path, &[]).map_err(value_error)?;
+                let c = c.into_inner();
                 (c.env, Some((c.robot.file(), c.robot.package_paths)))
             }
             None => (QuadrupedConfig::default(), None),
@@ -62,9 +61,10 @@ impl Sim for QuadrupedEnv {
         if let Some(env) = env {
             convert::merge(&mut table, convert::to_table(env)?);
         }
+        // `env` overrides derive a config from the file's: checked here, once.
         let config: QuadrupedConfig = convert::section("env", table)?;
-        config
-            .validate()
+        let config = config
+            .validated()
             .map_err(|e| value_error(e.within("env")))?;
         // A robot file given here is told apart by its root element (URDF or MJCF).
         // The config's package paths are searched first for its `package://` meshes.

@@ -343,7 +343,7 @@ task_class!(
             let objective = self.0.task.gait();
             let config = objective.env_config();
             let friction = replay::friction_or_middle(config, friction)?;
-            let flat_ground = replay::flat_config(config, friction, rows);
+            let flat_ground = replay::flat_config(config, friction, rows)?;
             let played = py
                 .detach(|| replay::play(objective.robot(), flat_ground, initial, &targets))
                 .map_err(value_error)?;

@@ -9,7 +9,7 @@ pub use classes::{PyGaitTask, PyHoverTask};
 use std::path::Path;
 
 use kestrel_config::file::{load, peek_kind};
-use kestrel_config::{ConfigFile, Override};
+use kestrel_config::{ConfigFile, Override, Valid};
 use kestrel_optim::{Evaluator, ExploreJob, ExploredRollout, Job, Objective, Rollout};
 use kestrel_tasks::Task;
 use pyo3::PyResult;
@@ -54,6 +54,7 @@ impl<T: Task> Built<T> {
             )));
         }
         let config_toml = text.to_owned();
+        let config = Valid::new(config).map_err(|e| value_error(format!("config text: {e}")))?;
         let task = T::new(config).map_err(|e| value_error(format!("config text: {e}")))?;
         Ok(Self { task, config_toml })
     }

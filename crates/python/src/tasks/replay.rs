@@ -8,6 +8,7 @@
 
 use std::path::PathBuf;
 
+use kestrel_config::{Valid, Validate};
 use kestrel_policies::gait::GaitError;
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{
@@ -78,13 +79,21 @@ pub fn friction_or_middle(config: &QuadrupedConfig, friction: Option<f32>) -> Py
 
 /// `config` on flat ground with one friction coefficient and episodes of `steps` control
 /// steps: the conditions a replay in another engine can reproduce.
-pub fn flat_config(config: &QuadrupedConfig, friction: f32, steps: usize) -> QuadrupedConfig {
+///
+/// Checked here, where it is derived (keys relative to `[env]`).
+pub fn flat_config(
+    config: &QuadrupedConfig,
+    friction: f32,
+    steps: usize,
+) -> PyResult<Valid<QuadrupedConfig>> {
     QuadrupedConfig {
         terrain: TerrainConfig::Flat,
         friction: [friction, friction],
         episode_s: steps as f32 * config.control_dt(),
         ..config.clone()
     }
+    .validated()
+    .map_err(|e| value_error(e.within("env")))
 }
 
 /// An episode kestrel ran on given joint targets.
@@ -99,7 +108,7 @@ pub struct Played {
 /// [`flat_config`]), starting standing in `initial`, until they run out or the robot falls.
 pub fn play(
     robot: &QuadrupedRobot,
-    config: QuadrupedConfig,
+    config: Valid<QuadrupedConfig>,
     initial: [f32; 12],
     targets: &[[f32; 12]],
 ) -> Result<Played, QuadrupedError> {

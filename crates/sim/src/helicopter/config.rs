@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use kestrel_config::KeyError;
+use kestrel_config::{KeyError, Validate};
 
 use crate::autodiff::Scalar;
 use kestrel_config::check::{finite, non_negative, positive};
@@ -64,9 +64,11 @@ impl HoverEnvConfig {
     pub fn substep_s(&self) -> f64 {
         self.control_period_s / f64::from(self.substeps)
     }
+}
 
+impl Validate for HoverEnvConfig {
     /// Checks every value is usable; keys are relative to this section.
-    pub fn validate(&self) -> Result<(), KeyError> {
+    fn validate(&self) -> Result<(), KeyError> {
         positive("control_period_s", self.control_period_s)?;
         if self.substeps == 0 {
             return Err(KeyError::new("substeps", "must be an integer >= 1"));

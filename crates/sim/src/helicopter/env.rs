@@ -11,7 +11,7 @@ use super::flight::{FlightState, HoverObservation};
 use super::rotation::Quat;
 use super::world::{HeliWorld, PhysicsPath};
 use crate::env::{Env, Step};
-use kestrel_config::KeyError;
+use kestrel_config::{KeyError, Valid};
 
 /// How the current episode stands.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -46,15 +46,26 @@ pub type HoverAction = [f64; 4];
 /// model, so no conversion is needed between rapier and the model.
 ///
 /// ```
+/// use kestrel_config::Validate;
 /// use kestrel_sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig};
 /// use kestrel_sim::Env;
 ///
-/// let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default()).unwrap();
+/// let config = HoverEnvConfig::default().validated().unwrap();
+/// let mut env = HoverEnv::new(&HelicopterBody::bundled(), config).unwrap();
 /// let _first = env.reset(42);
 /// let hover_collective = 9.81 / 42.15;
 /// let step = env.step(&[0.0, 0.0, 0.0, hover_collective]);
 /// assert!(step.reward <= 0.0);
 /// assert!(!step.terminated);
+/// ```
+///
+/// It takes only a checked config:
+///
+/// ```compile_fail
+/// use kestrel_sim::helicopter::{HelicopterBody, HoverEnv, HoverEnvConfig};
+///
+/// let config = HoverEnvConfig { substeps: 0, ..HoverEnvConfig::default() };
+/// let env = HoverEnv::new(&HelicopterBody::bundled(), config);
 /// ```
 pub struct HoverEnv {
     config: HoverEnvConfig,
@@ -73,12 +84,14 @@ pub struct HoverEnv {
 }
 
 impl HoverEnv {
-    /// An environment flying `body` under `config`.
+    /// An environment flying `body` under `config`, checked where it was built; refused
+    /// only where the ground (`ground_depth_m`) would cut through the airframe at the start,
+    /// which depends on the airframe.
     ///
     /// The rapier world is built here, once; [`reset`](Env::reset) restores it, so one
     /// environment can fly any number of episodes, each as if in a fresh world.
-    pub fn new(body: &HelicopterBody, config: HoverEnvConfig) -> Result<Self, KeyError> {
-        config.validate()?;
+    pub fn new(body: &HelicopterBody, config: Valid<HoverEnvConfig>) -> Result<Self, KeyError> {
+        let config = config.into_inner();
         let ground_z = config.target_m[2] + config.ground_depth_m;
         let world = HeliWorld::new(
             body,
@@ -338,6 +351,7 @@ impl HoverEnv {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kestrel_config::Validate;
 
     /// Ground 3 m below the target, and a crash rule loose enough that only the ground can
     /// stop a falling helicopter.
@@ -380,7 +394,8 @@ mod tests {
         for integrator in [Integrator::Direct, Integrator::Pipeline] {
             let config = low_ground(integrator);
             let ground_z = config.ground_depth_m as f32;
-            let mut env = HoverEnv::new(&HelicopterBody::bundled(), config).unwrap();
+            let mut env =
+                HoverEnv::new(&HelicopterBody::bundled(), config.validated().unwrap()).unwrap();
             let (positions, completed) = fly(&mut env, 1, DROP);
             assert!(
                 completed,
@@ -416,7 +431,8 @@ mod tests {
 
     #[test]
     fn a_hovering_helicopter_stays_on_the_direct_path() {
-        let mut env = HoverEnv::new(&HelicopterBody::bundled(), HoverEnvConfig::default()).unwrap();
+        let config = HoverEnvConfig::default().validated().unwrap();
+        let mut env = HoverEnv::new(&HelicopterBody::bundled(), config).unwrap();
         let (positions, _) = fly(&mut env, 2, HOVER);
         assert!(positions.len() > 10);
         assert_eq!(env.pipeline_substeps(), 0);
@@ -428,6 +444,7 @@ mod tests {
         for integrator in [Integrator::Direct, Integrator::Pipeline] {
             let mut config = low_ground(integrator);
             config.gusts.scale = 1.0;
+            let config = config.validated().unwrap();
             let fresh = |seed, action| {
                 let mut env = HoverEnv::new(&body, config.clone()).unwrap();
                 fly(&mut env, seed, action)
@@ -450,7 +467,7 @@ mod tests {
             ground_depth_m: 0.1,
             ..HoverEnvConfig::default()
         };
-        let e = HoverEnv::new(&HelicopterBody::bundled(), config)
+        let e = HoverEnv::new(&HelicopterBody::bundled(), config.validated().unwrap())
             .err()
             .expect("refused");
         assert_eq!(e.key, "ground_depth_m");

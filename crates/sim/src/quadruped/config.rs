@@ -1,7 +1,7 @@
 //! [`QuadrupedConfig`]: every simulator setting of the quadruped task, with defaults.
 
-use kestrel_config::KeyError;
 use kestrel_config::check::{non_negative, positive, require};
+use kestrel_config::{KeyError, Validate};
 use rapier3d::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -216,8 +216,20 @@ impl QuadrupedConfig {
         }
     }
 
-    /// Check every value; the error names the key.
-    pub fn validate(&self) -> Result<(), KeyError> {
+    /// Seconds of simulated time per control step.
+    pub fn control_dt(&self) -> Real {
+        self.dt * self.control_substeps as Real
+    }
+
+    /// Control steps in one episode.
+    pub fn episode_steps(&self) -> usize {
+        (self.episode_s / self.control_dt()).round().max(1.0) as usize
+    }
+}
+
+impl Validate for QuadrupedConfig {
+    /// Check every value; the error names the key, relative to `[env]`.
+    fn validate(&self) -> Result<(), KeyError> {
         positive("dt", self.dt)?;
         require(self.dt <= 0.02, "dt", || {
             format!("must be at most 0.02 s (got {})", self.dt)
@@ -256,15 +268,5 @@ impl QuadrupedConfig {
             || format!("must be in (0, 180] (got {tilt})"),
         )?;
         non_negative("fall.min_height_m", self.fall.min_height_m)
-    }
-
-    /// Seconds of simulated time per control step.
-    pub fn control_dt(&self) -> Real {
-        self.dt * self.control_substeps as Real
-    }
-
-    /// Control steps in one episode.
-    pub fn episode_steps(&self) -> usize {
-        (self.episode_s / self.control_dt()).round().max(1.0) as usize
     }
 }

@@ -1,6 +1,7 @@
 //! [`QuadrupedEnv`]: the robot's world built once, reset per scenario, stepped by joint
 //! targets.
 
+use kestrel_config::Valid;
 use rand::RngExt;
 use rapier3d::prelude::*;
 
@@ -47,8 +48,11 @@ pub struct QuadrupedEnv {
 
 impl QuadrupedEnv {
     /// Build the env: the robot's template world, once.
-    pub fn new(robot: QuadrupedRobot, config: QuadrupedConfig) -> Result<Self, QuadrupedError> {
-        config.validate()?;
+    pub fn new(
+        robot: QuadrupedRobot,
+        config: Valid<QuadrupedConfig>,
+    ) -> Result<Self, QuadrupedError> {
+        let config = config.into_inner();
         let mut warnings = robot.warnings.clone();
         let (template, handles) =
             build::build_sets(&robot.model, &robot.legs, &robot.servos, &mut warnings);
@@ -102,7 +106,7 @@ impl QuadrupedEnv {
     /// Load `path` and build the env.
     pub fn from_urdf(
         path: impl AsRef<std::path::Path>,
-        config: QuadrupedConfig,
+        config: Valid<QuadrupedConfig>,
     ) -> Result<Self, QuadrupedError> {
         let robot = QuadrupedRobot::load(path, &config)?;
         Self::new(robot, config)

@@ -1,5 +1,6 @@
 //! [`QuadrupedRobot`]: a URDF loaded, its legs found and its servos set up, once per task.
 
+use kestrel_config::Valid;
 use rapier3d::math::Real;
 
 use super::{QuadrupedConfig, QuadrupedError, Servo, servo};
@@ -28,7 +29,7 @@ impl QuadrupedRobot {
     /// Load a URDF with the config's loader options and find its legs.
     pub fn load(
         path: impl AsRef<std::path::Path>,
-        config: &QuadrupedConfig,
+        config: &Valid<QuadrupedConfig>,
     ) -> Result<Self, QuadrupedError> {
         let model = urdf::load(path, &config.load_options(&[]))?;
         Self::from_model(model, config)
@@ -39,14 +40,14 @@ impl QuadrupedRobot {
     /// `package_paths` are searched first for `package://` meshes.
     pub fn load_file(
         file: &RobotFile,
-        config: &QuadrupedConfig,
+        config: &Valid<QuadrupedConfig>,
         package_paths: &[std::path::PathBuf],
     ) -> Result<Self, QuadrupedError> {
         Self::from_model(file.load(&config.load_options(package_paths))?, config)
     }
 
     /// The bundled Aibo ([`AIBO_URDF`]) under `config`'s loader options.
-    pub fn aibo(config: &QuadrupedConfig) -> Result<Self, QuadrupedError> {
+    pub fn aibo(config: &Valid<QuadrupedConfig>) -> Result<Self, QuadrupedError> {
         let model = urdf::load_str("assets/aibo.urdf", AIBO_URDF, &config.load_options(&[]))?;
         Self::from_model(model, config)
     }
@@ -65,8 +66,10 @@ impl QuadrupedRobot {
     }
 
     /// Find the legs of a loaded model and set up its servos.
-    pub fn from_model(model: RobotModel, config: &QuadrupedConfig) -> Result<Self, QuadrupedError> {
-        config.validate()?;
+    pub fn from_model(
+        model: RobotModel,
+        config: &Valid<QuadrupedConfig>,
+    ) -> Result<Self, QuadrupedError> {
         let mut warnings = model.warnings.clone();
         let legs = urdf::find_legs(&model, config.forward, &mut warnings).map_err(|e| {
             UrdfError::Unusable {

@@ -2,6 +2,7 @@
 //! (tests/fixtures/mjcf_idioms.xml), on mjcf-rs's geom merge directly, and on the two
 //! MuJoCo Menagerie quadrupeds of the test data.
 
+use kestrel_config::Validate;
 use kestrel_sim::Env;
 use kestrel_sim::mjcf;
 use kestrel_sim::quadruped::{Gain, QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
@@ -86,7 +87,7 @@ fn mjcf_rs_merges_a_geoms_pos_and_its_class_orientation_separately() {
 
 #[test]
 fn the_files_actuators_armature_and_friction_are_the_servos() {
-    let config = QuadrupedConfig::default();
+    let config = QuadrupedConfig::default().validated().unwrap();
     let file = RobotFile::detect(fixture());
     assert_eq!(file.format, RobotFormat::Mjcf);
     let robot = QuadrupedRobot::load_file(&file, &config, &[]).unwrap();
@@ -101,8 +102,9 @@ fn the_files_actuators_armature_and_friction_are_the_servos() {
         assert!(s.velocity.is_infinite());
     }
     // Gains set in the config win over the file's.
-    let mut given = config.clone();
+    let mut given = config.into_inner();
     given.kp = Gain::Value(30.0);
+    let given = given.validated().unwrap();
     let robot = QuadrupedRobot::load_file(&file, &given, &[]).unwrap();
     assert!(robot.servos.iter().all(|s| s.kp == 30.0 && s.kd == 1.5));
 }
@@ -112,7 +114,9 @@ fn the_home_keyframe_is_the_standing_posture_and_the_robot_stands_in_it() {
     let config = QuadrupedConfig {
         episode_s: 1.5,
         ..QuadrupedConfig::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let robot = QuadrupedRobot::load_file(&RobotFile::detect(fixture()), &config, &[]).unwrap();
     // The keyframe named home, not the first one.
     let home = robot.standing_posture().unwrap();
@@ -179,7 +183,9 @@ fn the_menagerie_quadrupeds_load_with_four_legs_and_mujocos_mass() {
             "{name}: {} kg against MuJoCo's {mujoco_mass}",
             report.mass_kg
         );
-        let robot = QuadrupedRobot::from_model(model, &QuadrupedConfig::default()).unwrap();
+        let robot =
+            QuadrupedRobot::from_model(model, &QuadrupedConfig::default().validated().unwrap())
+                .unwrap();
         assert!(robot.servos.iter().all(|s| s.kp == 100.0), "{name}");
         assert!(robot.standing_posture().is_some(), "{name}");
     }

@@ -1,5 +1,6 @@
 //! The quadruped env on the project's Aibo: standing, damping, falls, divergence, config.
 
+use kestrel_config::Validate;
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{
     EpisodeMetrics, Gain, QuadrupedConfig, QuadrupedEnv, QuadrupedObservation,
@@ -21,7 +22,7 @@ fn run_episode(
 }
 
 fn env(config: QuadrupedConfig) -> QuadrupedEnv {
-    QuadrupedEnv::from_urdf(aibo(), config).unwrap()
+    QuadrupedEnv::from_urdf(aibo(), config.validated().unwrap()).unwrap()
 }
 
 #[test]
@@ -250,7 +251,9 @@ fn print_derived_servos() {
             kp: Gain::Auto,
             kd: Gain::Auto,
             ..Default::default()
-        };
+        }
+        .validated()
+        .unwrap();
         let robot = kestrel_sim::quadruped::QuadrupedRobot::load(&urdf, &config).unwrap();
         println!(
             "{urdf}: mass {:.2} leg {:.3}",

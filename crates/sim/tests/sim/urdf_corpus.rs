@@ -2,6 +2,7 @@
 //! real-world idioms, and on every file of the real-world corpus (third-party files, read from
 //! the test-data directory: those parts skip, saying so, where `KESTREL_TEST_DATA` is unset).
 
+use kestrel_config::Validate;
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::urdf::{self, LoadOptions, UrdfError};
@@ -150,7 +151,7 @@ fn the_industrial_quadruped_loads_in_its_idioms() {
 #[test]
 fn the_industrial_quadruped_simulates() {
     let model = urdf::load(asset("industrial_quadruped.urdf"), &LoadOptions::default()).unwrap();
-    let config = QuadrupedConfig::default();
+    let config = QuadrupedConfig::default().validated().unwrap();
     let robot = QuadrupedRobot::from_model(model, &config).unwrap();
     let mut env = QuadrupedEnv::new(robot, config).unwrap();
     env.reset(1);

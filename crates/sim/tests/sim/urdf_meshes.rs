@@ -2,6 +2,7 @@
 //! shins (COLLADA, in centimetres) are meshes named `package://`, found from the directories
 //! above the URDF, read as convex hulls, simulated, and a missing mesh still only a warning.
 
+use kestrel_config::Validate;
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv};
 use kestrel_sim::urdf::{self, Geometry, LoadOptions, RobotModel};
@@ -130,7 +131,9 @@ fn the_mesh_quadruped_stands_on_its_hull_feet() {
     let config = QuadrupedConfig {
         episode_s: 2.0,
         ..Default::default()
-    };
+    }
+    .validated()
+    .unwrap();
     let mut env = QuadrupedEnv::from_urdf(dog(), config).unwrap_or_else(|e| panic!("{e}"));
     env.reset(3);
     let mut policy = |_: &kestrel_sim::quadruped::QuadrupedObservation| [0.0; 12];

@@ -2,6 +2,7 @@
 //! loader, leg discovery or the simulation: the project's own file in the real-world idioms
 //! always, the real-world corpus where the test data is there.
 
+use kestrel_config::Validate;
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot};
 use kestrel_sim::urdf::{self, LoadOptions};
@@ -134,6 +135,7 @@ fn loads_and_steps(path: &str, text: &str, options: &LoadOptions) -> bool {
         let mut config = QuadrupedConfig::default();
         config.servo.effort_nm = Some(1.0);
         config.servo.velocity_rad_s = Some(6.0);
+        let config = config.validated().expect("the servo overrides are valid");
         if let Ok(robot) = QuadrupedRobot::from_model(model, &config)
             && let Ok(mut env) = QuadrupedEnv::new(robot, config)
         {

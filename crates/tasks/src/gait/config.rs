@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use kestrel_config::check::{finite, non_negative, positive, within};
 use kestrel_config::file::resolve;
-use kestrel_config::{ConfigFile, ConfigKind, KeyError};
+use kestrel_config::{ConfigFile, ConfigKind, Covers, KeyError, Validate};
 use kestrel_optim::SearchConfig;
 use kestrel_policies::GAIT_PARAM_NAMES;
 use kestrel_policies::gait::AIBO_LEG_LENGTH_M;
@@ -436,6 +436,12 @@ impl ConfigFile for GaitConfig {
         self.robot.resolve_paths(base, is_overridden);
     }
 
+    fn input_files(&self) -> Vec<(String, PathBuf)> {
+        vec![(self.robot.key().to_owned(), self.robot.file().path)]
+    }
+}
+
+impl Validate for GaitConfig {
     fn validate(&self) -> Result<(), KeyError> {
         self.robot.validate().map_err(|e| e.within("robot"))?;
         self.env.validate().map_err(|e| e.within("env"))?;
@@ -449,9 +455,12 @@ impl ConfigFile for GaitConfig {
             .map_err(|e| e.within("search"))?;
         kestrel_config::check::at_least("eval.episodes", self.eval.episodes as u64, 1)
     }
+}
 
-    fn input_files(&self) -> Vec<(String, PathBuf)> {
-        vec![(self.robot.key().to_owned(), self.robot.file().path)]
+/// `validate` checks `[env]` with its own check, unconditionally.
+impl Covers<QuadrupedConfig> for GaitConfig {
+    fn part(&self) -> &QuadrupedConfig {
+        &self.env
     }
 }
 

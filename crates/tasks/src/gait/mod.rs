@@ -23,10 +23,10 @@ pub use velocity::{
 };
 pub use watch::{GaitSample, GaitTrajectoryRow, GaitWatched, gait_poses, gait_samples, gait_scene};
 
-use kestrel_config::ConfigFile;
+use kestrel_config::{Valid, Validate};
 use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig};
 use kestrel_policies::{GAIT_PARAM_NAMES, GaitLocus, GaitParams};
-use kestrel_sim::quadruped::{QuadrupedError, QuadrupedRobot};
+use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedRobot};
 
 use crate::params::with_initial;
 use crate::{EpisodeLength, Task, TaskError};
@@ -34,7 +34,7 @@ use crate::{EpisodeLength, Task, TaskError};
 /// The gait task, built from a [`GaitConfig`]: the robot loaded once, the search objective
 /// and one objective per setting of the robustness sweep.
 pub struct GaitTask {
-    config: GaitConfig,
+    config: Valid<GaitConfig>,
     space: ParamSpace,
     initial: Vec<f64>,
     /// The search's episodes (`objective.search_episode_s` long).
@@ -47,8 +47,8 @@ pub struct GaitTask {
 impl GaitTask {
     /// The task for `config` walking `robot` (loaded already, e.g. the bundled Aibo);
     /// `config.robot` is not read.
-    pub fn with_robot(config: GaitConfig, robot: QuadrupedRobot) -> Result<Self, TaskError> {
-        config.validate()?;
+    pub fn with_robot(config: Valid<GaitConfig>, robot: QuadrupedRobot) -> Result<Self, TaskError> {
+        let env: Valid<QuadrupedConfig> = config.part();
         let space = space_for(&robot, config.robot.key())?;
         // The default gait, overridden by `[initial]`, clamped into the search bounds.
         let initial = with_initial(&GAIT_PARAM_NAMES, &default_gait(&robot), &config.initial)
@@ -56,7 +56,8 @@ impl GaitTask {
             .enumerate()
             .map(|(j, v)| space.clamp_coord(j, *v))
             .collect();
-        let sweep = robustness_settings(&config.env)
+        let sweep = robustness_settings(&env)
+            .map_err(|e| e.within("env"))?
             .into_iter()
             .map(|(setting, env)| {
                 let objective = GaitObjective::new(
@@ -68,20 +69,18 @@ impl GaitTask {
                 (setting, objective)
             })
             .collect();
-        let mut search_env = config.env.clone();
+        // `objective.search_episode_s` was checked as the episode length it is here.
+        let mut search_env = env.clone().into_inner();
         search_env.episode_s = config.objective.search_episode_s;
+        let search_env = search_env.validated().map_err(|e| e.within("env"))?;
         let search = GaitObjective::new(
             robot.clone(),
             search_env,
             config.policy.clone(),
             config.objective.clone(),
         );
-        let held_out = GaitObjective::new(
-            robot,
-            config.env.clone(),
-            config.policy.clone(),
-            config.objective.clone(),
-        );
+        let held_out =
+            GaitObjective::new(robot, env, config.policy.clone(), config.objective.clone());
         Ok(Self {
             config,
             space,
@@ -194,21 +193,17 @@ impl Task for GaitTask {
     type Evaluation = GaitEvaluation;
     type Watched = GaitWatched;
 
-    fn new(config: GaitConfig) -> Result<Self, TaskError> {
-        config.validate()?;
+    fn new(config: Valid<GaitConfig>) -> Result<Self, TaskError> {
         let file = config.robot.file();
-        let robot = QuadrupedRobot::load_file(&file, &config.env, &config.robot.package_paths)
-            .map_err(|e| match e {
-                QuadrupedError::Config(e) => TaskError::Config(e.within("env")),
-                other => TaskError::Robot {
-                    key: config.robot.key(),
-                    source: Box::new(other),
-                },
-            })?;
+        let robot = QuadrupedRobot::load_file(&file, &config.part(), &config.robot.package_paths)
+            .map_err(|e| TaskError::Robot {
+            key: config.robot.key(),
+            source: Box::new(e),
+        })?;
         Self::with_robot(config, robot)
     }
 
-    fn config(&self) -> &GaitConfig {
+    fn config(&self) -> &Valid<GaitConfig> {
         &self.config
     }
 
@@ -314,7 +309,7 @@ mod tests {
         let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/aibo.urdf");
         let mut config = GaitConfig::for_robot(urdf);
         config.env.episode_s = episode_s;
-        GaitTask::new(config).unwrap()
+        GaitTask::new(config.validated().unwrap()).unwrap()
     }
 
     #[test]
@@ -411,10 +406,30 @@ mod tests {
     }
 
     #[test]
+    fn a_sweep_setting_that_a_valid_config_cannot_run_is_refused_naming_it() {
+        // A 2 s control period is valid, but at the sweep's dt 0.0025 it needs 800 substeps:
+        // the derived setting is checked where it is derived, not run.
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/aibo.urdf");
+        let mut config = GaitConfig::for_robot(urdf);
+        config.env.dt = 0.02;
+        config.env.control_substeps = 100;
+        let e = GaitTask::new(config.validated().unwrap())
+            .err()
+            .expect("refused");
+        let TaskError::Config(e) = e else {
+            panic!("{e}")
+        };
+        assert_eq!(e.key, "env.control_substeps");
+        assert!(e.expected.contains("(got 800)"), "{e}");
+        assert!(e.expected.contains("setting dt=0.0025"), "{e}");
+    }
+
+    #[test]
     fn objectives_are_the_search_then_the_sweep_in_a_fixed_order() {
         let t = short_task(0.2);
         let all = t.objectives();
-        assert_eq!(all.len(), 2 + robustness_settings(&t.config().env).len());
+        let sweep = robustness_settings(&t.config().part()).unwrap();
+        assert_eq!(all.len(), 2 + sweep.len());
         assert!(std::ptr::addr_eq(all[0], t.objective()));
         assert_eq!(t.initial(), &t.default_params()[..]);
     }
@@ -436,7 +451,9 @@ mod tests {
             eps_grid: vec![0.1],
             reference_episodes: 2,
             ..StudyConfig::default()
-        };
+        }
+        .validated()
+        .unwrap();
         let eval = LocalEvaluator::new(2).unwrap();
         let report = run_study(&eval, t.objective(), t.space(), t.initial(), &config).unwrap();
         assert_eq!(report.reference.estimator, Method::Central);

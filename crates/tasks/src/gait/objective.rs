@@ -1,6 +1,7 @@
 //! The gait search objective: a [`GaitLocus`] trotting the robot, scored by forward speed
 //! or by how closely it holds a commanded velocity ([`velocity`](super::velocity)).
 
+use kestrel_config::Valid;
 use kestrel_optim::{Objective, Rollout, RolloutStatus};
 use kestrel_policies::gait::GaitError;
 use kestrel_policies::{GaitController, GaitLocus};
@@ -67,17 +68,17 @@ pub enum GaitEpisode {
 /// depends on, the initial posture included.
 pub struct GaitObjective {
     robot: QuadrupedRobot,
-    env: QuadrupedConfig,
+    env: Valid<QuadrupedConfig>,
     policy: GaitPolicySection,
     objective: GaitObjectiveSection,
     pool: EnvPool<QuadrupedEnv>,
 }
 
 impl GaitObjective {
-    /// `robot` under `env` (validated), driven as `policy` says, scored by `objective`.
+    /// `robot` under `env`, driven as `policy` says, scored by `objective`.
     pub fn new(
         robot: QuadrupedRobot,
-        env: QuadrupedConfig,
+        env: Valid<QuadrupedConfig>,
         policy: GaitPolicySection,
         objective: GaitObjectiveSection,
     ) -> Self {
@@ -85,7 +86,7 @@ impl GaitObjective {
             let (robot, env) = (robot.clone(), env.clone());
             EnvPool::new(move || {
                 QuadrupedEnv::new(robot.clone(), env.clone())
-                    .expect("the config was validated when the robot loaded")
+                    .expect("the same robot and config built an env before")
             })
         };
         Self {
@@ -103,14 +104,14 @@ impl GaitObjective {
     }
 
     /// The simulation settings.
-    pub fn env_config(&self) -> &QuadrupedConfig {
+    pub fn env_config(&self) -> &Valid<QuadrupedConfig> {
         &self.env
     }
 
     /// A fresh environment (the pool's are reused).
     pub fn env(&self) -> QuadrupedEnv {
         QuadrupedEnv::new(self.robot.clone(), self.env.clone())
-            .expect("the config was validated when the robot loaded")
+            .expect("the same robot and config built an env before")
     }
 
     /// The controller for `params`, or why they are not a valid gait.

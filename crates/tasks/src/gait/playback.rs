@@ -207,13 +207,14 @@ mod tests {
     use super::*;
     use crate::gait::GaitConfig;
     use crate::{GaitTask, Task};
+    use kestrel_config::Validate;
     use kestrel_sim::run_episode;
 
     fn task(episode_s: f32) -> GaitTask {
         let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/aibo.urdf");
         let mut config = GaitConfig::for_robot(urdf);
         config.env.episode_s = episode_s;
-        GaitTask::new(config).unwrap()
+        GaitTask::new(config.validated().unwrap()).unwrap()
     }
 
     #[test]

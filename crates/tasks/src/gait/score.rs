@@ -3,6 +3,7 @@
 
 use std::fmt;
 
+use kestrel_config::{KeyError, Valid};
 use kestrel_optim::{Evaluation, RolloutStatus};
 use kestrel_sim::quadruped::QuadrupedConfig;
 use serde::Serialize;
@@ -194,7 +195,27 @@ pub struct RobustnessRow {
 
 /// The simulator settings the final gait must hold across: dt 0.0025 and 0.005 (control
 /// period kept), solver iterations 2 and 4, friction 0.6 and 1.0.
-pub fn robustness_settings(base: &QuadrupedConfig) -> Vec<(String, QuadrupedConfig)> {
+///
+/// Each is checked here, where it is derived: a valid `base` can still give an invalid
+/// setting (a long control period at dt 0.0025 needs more than 100 substeps). The error's key
+/// is relative to `[env]`, and it names the setting.
+pub fn robustness_settings(
+    base: &Valid<QuadrupedConfig>,
+) -> Result<Vec<(String, Valid<QuadrupedConfig>)>, KeyError> {
+    derived_settings(base)
+        .into_iter()
+        .map(|(setting, config)| {
+            let config = Valid::new(config).map_err(|e| KeyError {
+                expected: format!("{} in the robustness sweep's setting {setting}", e.expected),
+                ..e
+            })?;
+            Ok((setting, config))
+        })
+        .collect()
+}
+
+/// The robustness sweep's settings, unchecked.
+fn derived_settings(base: &QuadrupedConfig) -> Vec<(String, QuadrupedConfig)> {
     let control_period = base.dt * base.control_substeps as f32;
     let mut out = Vec::new();
     for dt in [0.0025f32, 0.005] {

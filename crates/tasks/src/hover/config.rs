@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use kestrel_config::file::resolve;
-use kestrel_config::{ConfigFile, ConfigKind, KeyError};
+use kestrel_config::{ConfigFile, ConfigKind, Covers, KeyError, Validate};
 use kestrel_optim::SearchConfig;
 use kestrel_policies::HoverControllerConfig;
 use kestrel_sim::helicopter::HoverEnvConfig;
@@ -88,6 +88,16 @@ impl ConfigFile for HoverConfig {
         }
     }
 
+    fn input_files(&self) -> Vec<(String, PathBuf)> {
+        self.robot
+            .urdf
+            .iter()
+            .map(|p| ("robot.urdf".to_owned(), p.clone()))
+            .collect()
+    }
+}
+
+impl Validate for HoverConfig {
     fn validate(&self) -> Result<(), KeyError> {
         self.validate_task()?;
         self.search
@@ -95,12 +105,11 @@ impl ConfigFile for HoverConfig {
             .map_err(|e| e.within("search"))?;
         self.eval.validate().map_err(|e| e.within("eval"))
     }
+}
 
-    fn input_files(&self) -> Vec<(String, PathBuf)> {
-        self.robot
-            .urdf
-            .iter()
-            .map(|p| ("robot.urdf".to_owned(), p.clone()))
-            .collect()
+/// `validate` (through `validate_task`) checks `[env]` with its own check, unconditionally.
+impl Covers<HoverEnvConfig> for HoverConfig {
+    fn part(&self) -> &HoverEnvConfig {
+        &self.env
     }
 }

@@ -105,6 +105,7 @@ impl Observer<HoverEnv> for Rewards<'_> {
 
 #[cfg(test)]
 mod tests {
+    use kestrel_config::Validate;
     use kestrel_optim::{ExploredRollout, ExploringObjective, Objective};
     use kestrel_policies::{HoverClass, HoverControllerConfig, INTEGRAL_INITIAL, WEAK_BASELINE};
     use kestrel_sim::helicopter::{HelicopterBody, HoverEnvConfig, WindKind};
@@ -121,7 +122,12 @@ mod tests {
             class,
             ..HoverControllerConfig::default()
         };
-        HoverObjective::new(HelicopterBody::bundled(), env, controller).unwrap()
+        HoverObjective::new(
+            HelicopterBody::bundled(),
+            env.validated().unwrap(),
+            controller,
+        )
+        .unwrap()
     }
 
     fn objective() -> HoverObjective {
@@ -145,9 +151,10 @@ mod tests {
         // holds one control period of its position error, and drives the same control (so
         // multiplies the same xi) as that error's proportional gain: its score is dt times
         // the proportional gain's. (From a start off the target, so that there is an error.)
-        let mut env = objective.env_config().clone();
+        let mut env = objective.env_config().clone().into_inner();
         env.start_offset_m = [1.0, -0.5, 0.25];
         let controller = objective.controller_config().clone();
+        let env = env.validated().unwrap();
         let objective = HoverObjective::new(HelicopterBody::bundled(), env, controller).unwrap();
         objective.explore(&INTEGRAL_INITIAL, 7, 11, 0.1, &mut out);
         assert_eq!(out.dim(), 15);

@@ -17,7 +17,7 @@ pub use score::{HoverEvaluation, HoverScore};
 pub use watch::{HoverTrajectoryRow, HoverWatched, hover_poses, hover_scene};
 pub use wind::{WIND_SWEEP, WindRow, wind_settings};
 
-use kestrel_config::{ConfigFile, KeyError};
+use kestrel_config::{KeyError, Valid};
 use kestrel_optim::{Evaluator, EvaluatorError, Objective, ParamSpace, SearchConfig};
 use kestrel_sim::helicopter::HelicopterBody;
 
@@ -39,6 +39,7 @@ use crate::{EpisodeLength, Task, TaskError};
 /// capability (the gait's contacts, the hover on the pipeline integrator).
 ///
 /// ```
+/// use kestrel_config::Validate;
 /// use kestrel_optim::{Differentiable, Objective};
 /// use kestrel_tasks::{HoverConfig, HoverTask, Task};
 ///
@@ -47,7 +48,7 @@ use crate::{EpisodeLength, Task, TaskError};
 ///     [env]
 ///     episode_steps = 50
 /// "#).unwrap();
-/// let task = HoverTask::new(config).unwrap();
+/// let task = HoverTask::new(config.validated().unwrap()).unwrap();
 /// let exact: &dyn Differentiable = task
 ///     .objective()
 ///     .as_differentiable()
@@ -69,10 +70,11 @@ use crate::{EpisodeLength, Task, TaskError};
 ///     [env]
 ///     integrator = "pipeline"
 /// "#).unwrap();
-/// assert!(HoverTask::new(pipeline).unwrap().objective().as_differentiable().is_none());
+/// let pipeline = HoverTask::new(pipeline.validated().unwrap()).unwrap();
+/// assert!(pipeline.objective().as_differentiable().is_none());
 /// ```
 pub struct HoverTask {
-    config: HoverConfig,
+    config: Valid<HoverConfig>,
     space: ParamSpace,
     initial: Vec<f64>,
     objective: HoverObjective,
@@ -124,15 +126,16 @@ impl Task for HoverTask {
     type Evaluation = HoverEvaluation;
     type Watched = HoverWatched;
 
-    fn new(config: HoverConfig) -> Result<Self, TaskError> {
-        config.validate()?;
+    fn new(config: Valid<HoverConfig>) -> Result<Self, TaskError> {
         let body = Self::load_body(&config)?;
         let objective_in = |env| {
             HoverObjective::new(body.clone(), env, config.policy.clone())
                 .map_err(|e| e.within("env"))
         };
-        let objective = objective_in(config.env.clone())?;
-        let wind = wind_settings(&config.env)
+        let env = config.part();
+        let objective = objective_in(env.clone())?;
+        let wind = wind_settings(&env)
+            .map_err(|e| e.within("env"))?
             .into_iter()
             .map(|(setting, env)| Ok((setting, objective_in(env)?)))
             .collect::<Result<_, KeyError>>()?;
@@ -149,7 +152,7 @@ impl Task for HoverTask {
         })
     }
 
-    fn config(&self) -> &HoverConfig {
+    fn config(&self) -> &Valid<HoverConfig> {
         &self.config
     }
 
@@ -230,12 +233,18 @@ impl Task for HoverTask {
 mod tests {
     use super::*;
     use crate::Watched;
+    use kestrel_config::Validate;
     use kestrel_optim::LocalEvaluator;
+
+    /// The task for `config`, checked as a config file is: its refusals are `TaskError`s.
+    fn build(config: HoverConfig) -> Result<HoverTask, TaskError> {
+        HoverTask::new(config.validated()?)
+    }
 
     fn short_task() -> HoverTask {
         let mut config = HoverConfig::default();
         config.env.episode_steps = 60;
-        HoverTask::new(config).unwrap()
+        build(config).unwrap()
     }
 
     #[test]
@@ -292,7 +301,7 @@ mod tests {
         config.env.episode_steps = 60;
         config.policy.class = kestrel_policies::HoverClass::Integral15;
         config.initial.insert("aileron_iy".into(), 0.003);
-        let task = HoverTask::new(config).unwrap();
+        let task = build(config).unwrap();
         assert_eq!(task.param_names().len(), 15);
         assert_eq!(task.param_names()[14], "aileron_iy");
         assert_eq!(task.space().dim(), 15);
@@ -306,7 +315,7 @@ mod tests {
         // An integral gain is no parameter of the lecture's class.
         let mut config = HoverConfig::default();
         config.initial.insert("aileron_iy".into(), 0.003);
-        let e = HoverTask::new(config).err().expect("refused");
+        let e = build(config).err().expect("refused");
         assert!(
             matches!(&e, TaskError::Config(k) if k.key == "initial.aileron_iy"),
             "{e}"
@@ -317,14 +326,14 @@ mod tests {
     fn a_bad_config_is_refused_naming_the_key() {
         let mut config = HoverConfig::default();
         config.env.ground_depth_m = 0.1;
-        let e = HoverTask::new(config).err().expect("refused");
+        let e = build(config).err().expect("refused");
         assert!(
             matches!(&e, TaskError::Config(k) if k.key == "env.ground_depth_m"),
             "{e}"
         );
         let mut config = HoverConfig::default();
         config.initial.insert("collective_x".into(), 0.0);
-        let e = HoverTask::new(config).err().expect("refused");
+        let e = build(config).err().expect("refused");
         assert!(
             matches!(&e, TaskError::Config(k) if k.key == "initial.collective_x"),
             "{e}"

@@ -1,7 +1,7 @@
 //! The hover search objective: the controller of the config's class flying the rapier
 //! helicopter.
 
-use kestrel_config::KeyError;
+use kestrel_config::{KeyError, Valid};
 use kestrel_optim::{Differentiable, ExploringObjective, Objective, Rollout, RolloutStatus};
 use kestrel_policies::{HoverControllerConfig, HoverPolicy};
 use kestrel_sim::helicopter::{
@@ -22,7 +22,7 @@ pub mod metric {
 /// which environment flew them.
 pub struct HoverObjective {
     body: HelicopterBody,
-    env: HoverEnvConfig,
+    env: Valid<HoverEnvConfig>,
     controller: HoverControllerConfig,
     pool: EnvPool<HoverEnv>,
     /// The same flight over any scalar, for the exact gradient (see hover::gradient).
@@ -34,11 +34,11 @@ impl HoverObjective {
     /// relative to `[env]`.
     pub fn new(
         body: HelicopterBody,
-        env: HoverEnvConfig,
+        env: Valid<HoverEnvConfig>,
         controller: HoverControllerConfig,
     ) -> Result<Self, KeyError> {
-        // Building one environment checks everything HoverEnv::new checks (the ground
-        // against the airframe's reach too); it becomes the pool's first.
+        // Building one environment checks what HoverEnv::new checks (the ground against the
+        // airframe's reach); it becomes the pool's first.
         let first = HoverEnv::new(&body, env.clone())?;
         let airborne = first.airborne_model();
         let pool = {
@@ -63,7 +63,7 @@ impl HoverObjective {
     }
 
     /// The environment's settings.
-    pub fn env_config(&self) -> &HoverEnvConfig {
+    pub fn env_config(&self) -> &Valid<HoverEnvConfig> {
         &self.env
     }
 
@@ -147,13 +147,14 @@ impl Objective for HoverObjective {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kestrel_config::Validate;
     use kestrel_policies::WEAK_BASELINE;
 
     #[test]
     fn pooled_episodes_match_fresh_environments_on_any_thread_count() {
         let objective = HoverObjective::new(
             HelicopterBody::bundled(),
-            HoverEnvConfig::default(),
+            HoverEnvConfig::default().validated().unwrap(),
             HoverControllerConfig::default(),
         )
         .unwrap();

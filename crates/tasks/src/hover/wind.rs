@@ -3,6 +3,7 @@
 //! tuned in calm air shows how it fares in wind (and one tuned in wind how it fares in the
 //! other wind).
 
+use kestrel_config::{KeyError, Valid};
 use kestrel_sim::helicopter::{HoverEnvConfig, WindKind};
 use serde::Serialize;
 
@@ -15,13 +16,23 @@ pub const WIND_SWEEP: [WindKind; 2] = [WindKind::Constant, WindKind::Sinusoidal]
 
 /// The sweep's environments: `base` (the run's own, gusts and wind scales included) with
 /// each wind of [`WIND_SWEEP`], named `wind=KIND`.
-pub fn wind_settings(base: &HoverEnvConfig) -> Vec<(String, HoverEnvConfig)> {
+///
+/// Each is checked here, where it is derived; the error's key is relative to `[env]`, and it
+/// names the setting.
+pub fn wind_settings(
+    base: &Valid<HoverEnvConfig>,
+) -> Result<Vec<(String, Valid<HoverEnvConfig>)>, KeyError> {
     WIND_SWEEP
         .iter()
         .map(|&kind| {
-            let mut env = base.clone();
+            let mut env = HoverEnvConfig::clone(base);
             env.wind.kind = kind;
-            (format!("wind={}", kind_name(kind)), env)
+            let setting = format!("wind={}", kind_name(kind));
+            let env = Valid::new(env).map_err(|e| KeyError {
+                expected: format!("{} in the wind sweep's setting {setting}", e.expected),
+                ..e
+            })?;
+            Ok((setting, env))
         })
         .collect()
 }
@@ -74,13 +85,14 @@ mod tests {
     use super::*;
     use crate::hover::{HoverConfig, HoverTask};
     use crate::{Evaluation, Task};
+    use kestrel_config::Validate;
     use kestrel_optim::LocalEvaluator;
 
     fn short_task(configure: impl FnOnce(&mut HoverConfig)) -> HoverTask {
         let mut config = HoverConfig::default();
         config.env.episode_steps = 150;
         configure(&mut config);
-        HoverTask::new(config).unwrap()
+        HoverTask::new(config.validated().unwrap()).unwrap()
     }
 
     #[test]
@@ -139,9 +151,10 @@ mod tests {
         let all = calm.objectives();
         assert_eq!(all.len(), 1 + WIND_SWEEP.len());
         assert!(std::ptr::addr_eq(all[0], calm.objective()));
-        for (objective, (_, env)) in all[1..].iter().zip(wind_settings(&calm.config().env)) {
+        let settings = wind_settings(&calm.config().part()).unwrap();
+        for (objective, (_, env)) in all[1..].iter().zip(settings) {
             let direct = objective.rollout(calm.initial(), seeds[0]);
-            let windy = short_task(|c| c.env = env);
+            let windy = short_task(|c| c.env = env.into_inner());
             assert_eq!(direct, windy.objective().rollout(calm.initial(), seeds[0]));
         }
     }
@@ -151,11 +164,11 @@ mod tests {
         let mut base = HoverEnvConfig::default();
         base.wind.max_speed_m_s = 3.0;
         base.episode_steps = 77;
-        let settings = wind_settings(&base);
+        let settings = wind_settings(&base.clone().validated().unwrap()).unwrap();
         let names: Vec<&str> = settings.iter().map(|(n, _)| n.as_str()).collect();
         assert_eq!(names, ["wind=constant", "wind=sinusoidal"]);
         for ((_, env), kind) in settings.iter().zip(WIND_SWEEP) {
-            let mut back = env.clone();
+            let mut back = env.clone().into_inner();
             assert_eq!(back.wind.kind, kind);
             back.wind.kind = base.wind.kind;
             assert_eq!(back, base);

@@ -1,6 +1,7 @@
 //! The gait objective's score, penalties, command and servo limits, and pooled worlds.
 
 use super::*;
+use kestrel_config::Validate;
 use kestrel_optim::Objective;
 use kestrel_policies::GaitParams;
 
@@ -12,6 +13,7 @@ impl GaitObjective {
 }
 
 fn objective(env: QuadrupedConfig, section: GaitObjectiveSection) -> GaitObjective {
+    let env = env.validated().unwrap();
     let robot = QuadrupedRobot::aibo(&env).unwrap();
     GaitObjective::new(robot, env, GaitPolicySection::default(), section)
 }
@@ -107,7 +109,7 @@ fn the_default_objective_charges_saturation_and_slip_beyond_their_allowances() {
 
 #[test]
 fn penalties_scale_with_the_robot_by_equal_froude_number() {
-    let env = QuadrupedConfig::default();
+    let env = QuadrupedConfig::default().validated().unwrap();
     let industrial = format!(
         "{}/../../assets/industrial_quadruped.urdf",
         env!("CARGO_MANIFEST_DIR")
@@ -195,8 +197,11 @@ fn the_max_speed_score_ignores_the_velocity_keys_and_a_command_scores_by_its_err
 
 #[test]
 fn the_default_policy_holds_every_target_to_half_the_servo_speed() {
-    let env = QuadrupedConfig::default();
-    let limited = objective(env.clone(), GaitObjectiveSection::default());
+    let env = QuadrupedConfig::default().validated().unwrap();
+    let limited = objective(
+        QuadrupedConfig::clone(&env),
+        GaitObjectiveSection::default(),
+    );
     let robot = QuadrupedRobot::aibo(&env).unwrap();
     let free = GaitObjective::new(
         robot,

@@ -1,5 +1,6 @@
 //! The analytic gradient against central differences of the same model.
 
+use kestrel_config::Validate;
 use kestrel_optim::{Differentiable, Objective, RolloutStatus};
 use kestrel_policies::{
     GenericHoverPolicy, HoverClass, HoverControllerConfig, INTEGRAL_INITIAL, WEAK_BASELINE,
@@ -21,7 +22,12 @@ fn objective(class: HoverClass, wind: WindKind, steps: u32) -> HoverObjective {
         class,
         ..HoverControllerConfig::default()
     };
-    HoverObjective::new(HelicopterBody::bundled(), env, controller).unwrap()
+    HoverObjective::new(
+        HelicopterBody::bundled(),
+        env.validated().unwrap(),
+        controller,
+    )
+    .unwrap()
 }
 
 /// Mean return over `SEEDS` of the airborne model in f64 (the return kestrel integrates, to
