@@ -11,6 +11,7 @@
 
 mod bodies;
 mod build;
+mod circle_fit;
 mod config;
 mod env;
 mod geometry;
@@ -25,6 +26,7 @@ use rapier3d::math::Real;
 use rapier3d::prelude::JointAxis;
 
 pub use bodies::BodyShapes;
+pub use circle_fit::{Circle, CircleFit};
 pub use config::{FallConfig, Gain, QuadrupedConfig, ServoConfig};
 pub use env::QuadrupedEnv;
 pub use geometry::walking_direction;

@@ -35,6 +35,10 @@ pub struct EpisodeMetrics {
     /// Positive mechanical work of the joint motors (the servo's clamped PD torque times the
     /// joint speed, each physics step, where positive), J.
     pub positive_work_j: Real,
+    /// Curvature of the least-squares circle through the torso's horizontal path (each
+    /// control step's position, [`CircleFit`](super::CircleFit)), 1/m, counter-clockwise
+    /// positive: 1 / the turning radius; 0 for a straight path.
+    pub path_curvature_per_m: Real,
 }
 
 /// Running sums for [`EpisodeMetrics`].
@@ -85,8 +89,9 @@ impl QuadrupedEnv {
             sideways_m,
             heading_change_rad,
             positive_work_j,
+            path_curvature_per_m,
         ] = if diverged {
-            [0.0; 4]
+            [0.0; 5]
         } else {
             self.acc.travel.totals()
         };
@@ -116,6 +121,7 @@ impl QuadrupedEnv {
             sideways_m,
             heading_change_rad,
             positive_work_j,
+            path_curvature_per_m,
         };
     }
 }

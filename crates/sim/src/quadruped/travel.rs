@@ -4,6 +4,7 @@
 
 use rapier3d::math::{Real, Rotation, Vector};
 
+use super::circle_fit::CircleFit;
 use super::geometry::walking_direction;
 
 /// Running sums over one episode.
@@ -17,6 +18,8 @@ pub(crate) struct Travel {
     heading_change_rad: f64,
     /// Positive mechanical work of the joint motors, J.
     positive_work_j: f64,
+    /// The torso's horizontal path, its start and every control step's end.
+    path: CircleFit,
     /// The torque each motor applies in the current physics step, N m.
     motor_torques: [Real; 12],
 }
@@ -52,6 +55,16 @@ impl Travel {
         let turned =
             f64::from(heading_rad(after_rotation)) - f64::from(heading_rad(before_rotation));
         self.heading_change_rad += wrapped(turned);
+        if self.path == CircleFit::default() {
+            self.path.add(f64::from(before.x), f64::from(before.y));
+        }
+        self.path.add(f64::from(after.x), f64::from(after.y));
+    }
+
+    /// The curvature of the circle fitted to the torso's path, 1/m, signed as the heading
+    /// turned (counter-clockwise positive); 0 for a straight path.
+    fn path_curvature_per_m(&self) -> f64 {
+        self.path.curvature_per_m() * self.heading_change_rad.signum()
     }
 
     /// Motor `joint` applies `torque` (N m) in the coming physics step.
@@ -75,13 +88,15 @@ impl Travel {
     }
 
     /// The sums as [`EpisodeMetrics`](super::EpisodeMetrics) reports them:
-    /// (heading distance m, sideways m, heading change rad, positive work J).
-    pub(crate) fn totals(&self) -> [Real; 4] {
+    /// (heading distance m, sideways m, heading change rad, positive work J, path curvature
+    /// 1/m).
+    pub(crate) fn totals(&self) -> [Real; 5] {
         [
             self.heading_distance_m,
             self.sideways_m,
             self.heading_change_rad,
             self.positive_work_j,
+            self.path_curvature_per_m(),
         ]
         .map(|v| v as Real)
     }
@@ -105,7 +120,7 @@ mod tests {
             let ((p0, r0), (p1, r1)) = (at(k), at(k + 1));
             travel.record_step(p0, r0, p1, r1);
         }
-        let [ahead, sideways, turned, _] = travel.totals();
+        let [ahead, sideways, turned, _, curvature] = travel.totals();
         assert!(
             (turned - std::f32::consts::FRAC_PI_2).abs() < 1e-4,
             "{turned}"
@@ -116,6 +131,8 @@ mod tests {
             "{ahead}"
         );
         assert!(sideways > 0.0 && sideways < 0.02, "{sideways}");
+        // The path is the unit circle, turning counter-clockwise.
+        assert!((curvature - 1.0).abs() < 1e-3, "{curvature}");
     }
 
     #[test]

@@ -215,12 +215,28 @@ pub struct GaitObjectiveSection {
     /// "velocity"`; unset: 0, straight ahead).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub yaw_rate_rad_s: Option<f64>,
-    /// Subtracted per unit of cost of transport at the commanded speed, m/s (`kind =
-    /// "velocity"`). 0: off.
-    pub cost_of_transport_penalty_m_s: f64,
+    /// m/s of score per m/s of forward-speed error (`kind = "velocity"`): above
+    /// `cost_of_transport_penalty` times the cost of transport, the speed is held.
+    pub speed_error_weight: f64,
+    /// Subtracted per unit of cost of transport at the commanded speed, as a fraction of the
+    /// commanded speed (`kind = "velocity"`). 0: off.
+    pub cost_of_transport_penalty: f64,
     /// m/s of score per rad/s of yaw-rate error (`kind = "velocity"`), m, for legs as long
     /// as the ERS-210's; scales with leg length (`scale_to_robot`).
     pub yaw_rate_error_weight_m: f64,
+    /// Subtracted per unit of relative error of the torso path's curvature against the
+    /// commanded turn's (yaw rate / speed), as a fraction of the commanded speed (`kind =
+    /// "velocity"` with a yaw rate). 0: off.
+    pub turning_radius_error_weight: f64,
+    /// Multiplies the default gait's period for a velocity search's initial gait (where
+    /// `[initial]` sets no period): a slower step, from which the search finds the longer,
+    /// cheaper strides (1: the default gait's).
+    pub initial_period_scale: f64,
+    /// Subtracted per degree of the episode's largest torso tilt above the allowance, m/s.
+    /// 0: off.
+    pub tilt_penalty_m_s: f64,
+    /// Torso tilt allowed without penalty, degrees.
+    pub tilt_allowance_deg: f64,
     /// Subtracted from the score of an episode that fell or diverged, m/s.
     pub fall_penalty_m_s: f64,
     /// Subtracted per unit of servo saturation (fraction of joint-substeps where the PD
@@ -253,8 +269,13 @@ impl Default for GaitObjectiveSection {
             speed_m_s: None,
             froude: None,
             yaw_rate_rad_s: None,
-            cost_of_transport_penalty_m_s: 0.02,
+            speed_error_weight: 3.0,
+            cost_of_transport_penalty: 0.3,
             yaw_rate_error_weight_m: 1.0,
+            turning_radius_error_weight: 1.0,
+            initial_period_scale: 1.0,
+            tilt_penalty_m_s: 0.0,
+            tilt_allowance_deg: 7.0,
             fall_penalty_m_s: 0.5,
             saturation_penalty_m_s: 1.0,
             saturation_allowance: 0.13,
@@ -343,11 +364,16 @@ impl GaitObjectiveSection {
     /// Checks the weights; keys are relative to `[objective]`.
     pub fn validate(&self) -> Result<(), KeyError> {
         self.validate_command()?;
-        non_negative(
-            "cost_of_transport_penalty_m_s",
-            self.cost_of_transport_penalty_m_s,
-        )?;
+        non_negative("speed_error_weight", self.speed_error_weight)?;
+        non_negative("cost_of_transport_penalty", self.cost_of_transport_penalty)?;
         non_negative("yaw_rate_error_weight_m", self.yaw_rate_error_weight_m)?;
+        non_negative(
+            "turning_radius_error_weight",
+            self.turning_radius_error_weight,
+        )?;
+        positive("initial_period_scale", self.initial_period_scale)?;
+        non_negative("tilt_penalty_m_s", self.tilt_penalty_m_s)?;
+        non_negative("tilt_allowance_deg", self.tilt_allowance_deg)?;
         non_negative("fall_penalty_m_s", self.fall_penalty_m_s)?;
         non_negative("saturation_penalty_m_s", self.saturation_penalty_m_s)?;
         within("saturation_allowance", self.saturation_allowance, 0.0, 1.0)?;

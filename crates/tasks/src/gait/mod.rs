@@ -50,8 +50,10 @@ impl GaitTask {
     pub fn with_robot(config: GaitConfig, robot: QuadrupedRobot) -> Result<Self, TaskError> {
         config.validate()?;
         let space = space_for(&robot, config.robot.key())?;
-        // The default gait, overridden by `[initial]`, clamped into the search bounds.
-        let initial = with_initial(&GAIT_PARAM_NAMES, &default_gait(&robot), &config.initial)
+        // The default gait (a velocity search's stepping slower), overridden by `[initial]`,
+        // clamped into the search bounds.
+        let start = starting_gait(&robot, &config.objective);
+        let initial = with_initial(&GAIT_PARAM_NAMES, &start, &config.initial)
             .iter()
             .enumerate()
             .map(|(j, v)| space.clamp_coord(j, *v))
@@ -166,6 +168,16 @@ pub fn default_gait(robot: &QuadrupedRobot) -> Vec<f64> {
         None => GaitLocus::default_for(&robot.legs),
     };
     locus.to_array().iter().map(|&v| f64::from(v)).collect()
+}
+
+/// The gait a search starts from before `[initial]`: `robot`'s default gait, its period
+/// times `objective.initial_period_scale` for a velocity search.
+fn starting_gait(robot: &QuadrupedRobot, objective: &GaitObjectiveSection) -> Vec<f64> {
+    let mut gait = gait_point(&default_gait(robot));
+    if objective.kind == ObjectiveKind::Velocity {
+        gait.period *= objective.initial_period_scale;
+    }
+    gait.to_array().to_vec()
 }
 
 /// A gait search point by name: the task's points are the space's 12 values (each caller's
@@ -408,6 +420,24 @@ mod tests {
         // The fall penalty, scaled to the robot (`objective.scale_to_robot`).
         let penalty = t.config().objective.fall_penalty_m_s * t.gait().speed_scale();
         assert_eq!(r.episode_return, -penalty);
+    }
+
+    #[test]
+    fn a_velocity_search_starts_from_the_default_gait_stepping_slower() {
+        let robot = QuadrupedRobot::aibo(&Default::default()).unwrap();
+        let mut objective = GaitObjectiveSection {
+            initial_period_scale: 1.5,
+            ..Default::default()
+        };
+        let default = gait_point(&default_gait(&robot));
+        assert_eq!(
+            starting_gait(&robot, &objective),
+            default.to_array().to_vec()
+        );
+        objective.kind = ObjectiveKind::Velocity;
+        let slower = gait_point(&starting_gait(&robot, &objective));
+        assert_eq!(slower.period, 1.5 * default.period);
+        assert_eq!(slower.locus_length, default.locus_length);
     }
 
     #[test]

@@ -34,6 +34,9 @@ pub mod metric {
     pub const POSITIVE_WORK_J: usize = 9;
     /// Simulated time, s (shorter than the episode when it fell).
     pub const TIME_S: usize = 10;
+    /// Curvature of the circle fitted to the torso's path, 1/m (counter-clockwise
+    /// positive; 0 straight).
+    pub const PATH_CURVATURE_PER_M: usize = 11;
 }
 
 /// Target samples per period for [`servo_demand`].
@@ -170,17 +173,19 @@ impl GaitObjective {
     pub fn velocity_weights(&self) -> VelocityWeights {
         let o = &self.objective;
         VelocityWeights {
+            speed_error: o.speed_error_weight,
             yaw_rate_error_m: o.yaw_rate_error_weight_m
                 * o.length_scale(self.robot.legs.leg_length()),
-            cost_of_transport_m_s: o.cost_of_transport_penalty_m_s * self.speed_scale(),
+            turning_radius_error: o.turning_radius_error_weight,
+            cost_of_transport: o.cost_of_transport_penalty,
             mass_kg: f64::from(self.robot.model.mass()),
         }
     }
 
     /// The search's score of an episode: forward distance over the full episode time
     /// (so a fall also loses the distance it did not walk), or with a velocity `commanded`
-    /// how closely it held it ([`velocity_score`]), minus the fall, saturation and slip
-    /// penalties ([`GaitObjectiveSection`]).
+    /// how closely it held it ([`velocity_score`]), minus the fall, saturation, slip, servo
+    /// demand and tilt penalties ([`GaitObjectiveSection`]).
     pub fn episode_score(&self, episode: &GaitEpisode, commanded: Option<&Commanded>) -> f64 {
         let o = &self.objective;
         let k = self.speed_scale();
@@ -195,11 +200,13 @@ impl GaitObjective {
                 let saturated = (f64::from(m.saturation) - o.saturation_allowance).max(0.0);
                 let slipping = (f64::from(m.foot_slip_m_s) - k * o.slip_allowance_m_s).max(0.0);
                 let demanding = (f64::from(*demand) - o.servo_demand_allowance).max(0.0);
+                let tilting = (f64::from(m.max_tilt_deg) - o.tilt_allowance_deg).max(0.0);
                 speed
                     - fall
                     - k * o.saturation_penalty_m_s * saturated
                     - o.slip_penalty * slipping
                     - k * o.servo_demand_penalty_m_s * demanding
+                    - k * o.tilt_penalty_m_s * tilting
             }
             GaitEpisode::Invalid(_) => -k * o.fall_penalty_m_s,
         }
@@ -239,6 +246,7 @@ impl GaitObjective {
         metrics[metric::HEADING_CHANGE_RAD] = f64::from(m.heading_change_rad);
         metrics[metric::POSITIVE_WORK_J] = f64::from(m.positive_work_j);
         metrics[metric::TIME_S] = f64::from(m.time_s);
+        metrics[metric::PATH_CURVATURE_PER_M] = f64::from(m.path_curvature_per_m);
         Rollout::new(episode_return, status, m.steps as u64).with_metrics(metrics)
     }
 }

@@ -61,6 +61,13 @@ pub struct Travel {
     /// Mean heading speed less the commanded speed, m/s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub speed_error_m_s: Option<f64>,
+    /// Radius of the least-squares circle through each episode's torso path, the mean over
+    /// the episodes, m; absent when a path fixes no circle (straight to rounding).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turning_radius_m: Option<f64>,
+    /// The commanded path's radius, v* / |w*|, m, when a turn is commanded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub commanded_turning_radius_m: Option<f64>,
 }
 
 impl Travel {
@@ -98,8 +105,27 @@ impl Travel {
             commanded_speed_m_s: commanded.map(|c| c.speed_m_s),
             commanded_yaw_rate_rad_s: commanded.map(|c| c.yaw_rate_rad_s),
             speed_error_m_s: commanded.map(|c| heading_speed - c.speed_m_s),
+            turning_radius_m: mean_turning_radius(rollouts),
+            commanded_turning_radius_m: commanded
+                .filter(|c| c.yaw_rate_rad_s != 0.0)
+                .map(|c| c.speed_m_s / c.yaw_rate_rad_s.abs()),
         }
     }
+}
+
+/// The mean over `rollouts` of the radius of the circle fitted to each one's torso path, m;
+/// `None` if any path fixed no circle.
+fn mean_turning_radius(rollouts: &[kestrel_optim::Rollout]) -> Option<f64> {
+    let radii: Option<Vec<f64>> = rollouts
+        .iter()
+        .map(|r| {
+            let curvature = r.metrics[metric::PATH_CURVATURE_PER_M].abs();
+            (curvature > 0.0).then(|| 1.0 / curvature)
+        })
+        .collect();
+    radii
+        .filter(|r| !r.is_empty())
+        .map(|r| r.iter().sum::<f64>() / r.len() as f64)
 }
 
 impl fmt::Display for Travel {
@@ -124,6 +150,16 @@ impl fmt::Display for Travel {
                 " (commanded {v:.3} m/s, {w:+.3} rad/s: speed error {e:+.4} m/s, {:+.1}%)",
                 100.0 * e / v
             )?;
+        }
+        if let Some(r) = self.turning_radius_m {
+            write!(f, ", turning radius {r:.3} m")?;
+            if let Some(commanded) = self.commanded_turning_radius_m {
+                write!(
+                    f,
+                    " (commanded {commanded:.3} m, {:+.1}%)",
+                    100.0 * (r / commanded - 1.0)
+                )?;
+            }
         }
         Ok(())
     }

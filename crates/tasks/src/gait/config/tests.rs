@@ -92,10 +92,15 @@ fn a_velocity_command_takes_at_most_one_positive_speed() {
     assert_eq!(key, "objective.yaw_rate_rad_s");
     let (key, _) = refused(GaitObjectiveSection {
         froude: Some(0.25),
-        cost_of_transport_penalty_m_s: -1.0,
+        cost_of_transport_penalty: -1.0,
         ..velocity()
     });
-    assert_eq!(key, "objective.cost_of_transport_penalty_m_s");
+    assert_eq!(key, "objective.cost_of_transport_penalty");
+    let (key, _) = refused(GaitObjectiveSection {
+        initial_period_scale: 0.0,
+        ..velocity()
+    });
+    assert_eq!(key, "objective.initial_period_scale");
 }
 
 #[test]

@@ -79,6 +79,44 @@ fn score_is_distance_over_the_full_episode_minus_penalties() {
 }
 
 #[test]
+fn tilt_costs_per_degree_above_its_allowance_and_is_off_by_default() {
+    let tilted = GaitEpisode::Ran(
+        EpisodeMetrics {
+            distance_m: 2.0,
+            max_tilt_deg: 10.0,
+            ..Default::default()
+        },
+        0.5,
+    );
+    let upright = GaitEpisode::Ran(
+        EpisodeMetrics {
+            distance_m: 2.0,
+            max_tilt_deg: 6.0,
+            ..Default::default()
+        },
+        0.5,
+    );
+    let plain = objective(QuadrupedConfig::default(), GaitObjectiveSection::default());
+    assert_eq!(
+        plain.episode_score_max(&tilted).to_bits(),
+        plain.episode_score_max(&upright).to_bits()
+    );
+    let t = objective(
+        QuadrupedConfig::default(),
+        GaitObjectiveSection {
+            tilt_penalty_m_s: 0.02,
+            tilt_allowance_deg: 7.0,
+            scale_to_robot: false,
+            ..Default::default()
+        },
+    );
+    let s = f64::from(t.env_config().episode_s);
+    assert!((t.episode_score_max(&upright) - 2.0 / s).abs() < 1e-9);
+    // 3 degrees over: 0.06 m/s.
+    assert!((t.episode_score_max(&tilted) - (2.0 / s - 0.06)).abs() < 1e-9);
+}
+
+#[test]
 fn the_default_objective_charges_saturation_and_slip_beyond_their_allowances() {
     let t = objective(QuadrupedConfig::default(), GaitObjectiveSection::default());
     let s = f64::from(t.env_config().episode_s);
@@ -150,8 +188,11 @@ fn the_max_speed_score_ignores_the_velocity_keys_and_a_command_scores_by_its_err
     let reweighted = objective(
         env.clone(),
         GaitObjectiveSection {
-            cost_of_transport_penalty_m_s: 7.0,
+            speed_error_weight: 5.0,
+            cost_of_transport_penalty: 7.0,
             yaw_rate_error_weight_m: 9.0,
+            turning_radius_error_weight: 4.0,
+            initial_period_scale: 2.0,
             ..Default::default()
         },
     );
@@ -175,17 +216,15 @@ fn the_max_speed_score_ignores_the_velocity_keys_and_a_command_scores_by_its_err
     // The fall, saturation, slip and demand terms are the max-speed score's.
     let penalties = a.episode_return - f64::from(m.distance_m) / f64::from(env.episode_s);
     assert!(held - penalties <= walked + 1e-12, "{held} vs {walked}");
-    // Commanded half as fast: it misses by half its speed, on a command worth half as
-    // much, and its energy over the commanded distance doubles.
+    // Commanded half as fast: it misses by half its speed at K per m/s, on a command worth
+    // half as much; its energy term, P v* CoT*, is its mean power over its weight, the same.
     let off = Commanded {
         speed_m_s: 0.5 * walked,
         ..commanded
     };
     let w = plain.velocity_weights();
-    let cost =
-        f64::from(m.positive_work_j) / (w.mass_kg * 9.81 * walked * f64::from(env.episode_s));
     let missed = plain.episode_score(&episode, Some(&off));
-    let expected = walked + w.cost_of_transport_m_s * cost;
+    let expected = 0.5 * walked * (1.0 + w.speed_error);
     assert!(
         (held - missed - expected).abs() < 1e-9,
         "{held} {missed} {expected}"
