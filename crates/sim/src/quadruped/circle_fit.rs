@@ -63,7 +63,7 @@ impl CircleFit {
         // Relative to the diagonal's product: collinear points leave the matrix singular up
         // to rounding, which no absolute threshold catches at every path size.
         let scale = (self.sxx * self.syy * self.n).abs();
-        if self.n < 3.0 || !(det.abs() > 1e-12 * scale) {
+        if self.n < 3.0 || det.is_nan() || det.abs() <= 1e-12 * scale {
             return None;
         }
         let solve = |column: usize| {
