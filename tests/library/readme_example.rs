@@ -29,20 +29,23 @@ fn readme_library_example_builds_and_runs_in_a_new_crate() {
         format!(
             "[package]\nname = \"my-hover-tuner\"\nversion = \"0.1.0\"\nedition = \"2024\"\n\n\
              [dependencies]\n\
+             kestrel-config = {{ path = \"{}\" }}\n\
              kestrel-sim = {{ path = \"{}\" }}\n\
              kestrel-policies = {{ path = \"{}\" }}\n\
              kestrel-optim = {{ path = \"{}\" }}\n\n\
              [workspace]\n\n\
-             # kestrel's patched rapier, as the book tells a crate of its own to use it\n\
-             # (offline, crates.io's rapier3d may not be in the registry cache).\n\
-             [patch.crates-io]\nrapier3d = {{ path = \"{}\" }}\n\n\
+             # kestrel's patched rapier and mjcf-rs, as the book tells a crate of its own to\n\
+             # use them (offline, crates.io's copies may not be in the registry cache).\n\
+             [patch.crates-io]\nrapier3d = {{ path = \"{}\" }}\nmjcf-rs = {{ path = \"{}\" }}\n\n\
              # Simulation needs optimisation; this matches kestrel's own test profile so the\n\
              # dependencies already built for kestrel's tests are reused.\n\
              [profile.dev]\nopt-level = 3\n",
+            crate_path("config"),
             crate_path("sim"),
             crate_path("policies"),
             crate_path("optim"),
-            root.join("vendor/rapier3d").display()
+            root.join("vendor/rapier3d").display(),
+            root.join("vendor/mjcf-rs").display()
         ),
     )
     .unwrap();
