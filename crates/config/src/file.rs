@@ -113,6 +113,14 @@ pub trait ConfigFile: DeserializeOwned + Serialize {
     /// key `is_overridden` came from an override and stay relative to the current directory.
     fn resolve_paths(&mut self, _base: &Path, _is_overridden: &dyn Fn(&str) -> bool) {}
 
+    /// Fills in the defaults that come from the files the config names (an MJCF robot's own
+    /// time step) for the keys that neither the file nor an override set: `is_set` says
+    /// which were. Runs after [`Self::resolve_paths`] and before [`Self::validate`], so the
+    /// values written to a run directory are the resolved ones and a resume reads them back.
+    fn resolve_defaults(&mut self, _is_set: &dyn Fn(&str) -> bool) -> Result<(), KeyError> {
+        Ok(())
+    }
+
     /// Checks every value, naming the key of the first bad one.
     fn validate(&self) -> Result<(), KeyError>;
 
@@ -242,6 +250,11 @@ impl ConfigSource {
         self.overridden.iter().any(|o| covers(o, key))
     }
 
+    /// Whether `key` was given at all: in the file, or by an override.
+    pub fn is_set(&self, key: &str) -> bool {
+        self.is_overridden(key) || locate(&self.text, key).is_some()
+    }
+
     /// Where `key`'s value came from: `--set`, `FILE:LINE:COLUMN` of its value, or `FILE`
     /// when the key is absent from the file (its default was used).
     pub fn origin(&self, key: &str) -> String {
@@ -343,6 +356,9 @@ pub fn load<T: ConfigFile>(
     }
     let base = path.parent().unwrap_or(Path::new("."));
     config.resolve_paths(base, &|key| source.is_overridden(key));
+    config
+        .resolve_defaults(&|key| source.is_set(key))
+        .map_err(|e| source.locate(e))?;
     config.validate().map_err(|e| source.locate(e))?;
     Ok((config, source))
 }

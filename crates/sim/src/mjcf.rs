@@ -46,13 +46,22 @@ pub fn load_str(
         Ok(Err(e)) => return Err(not_mjcf(file, e.to_string())),
         Err(_) => return Err(not_mjcf(file, "the MJCF parser failed on this document")),
     };
-    let written = tree::Written::scan(text);
     let translated = tree::translate(file, base, &model)?;
     let mut robot = urdf::load_translated(file, &translated.robot, options, translated.warnings)?;
     actuators::apply(file, &model, &translated.joint_of, &mut robot)?;
-    robot.timestep = written.timestep.then_some(model.option.timestep as f32);
+    robot.timestep = written_timestep(text).map(|t| t as f32);
     robot.format = crate::robot_file::RobotFormat::Mjcf;
     Ok(robot)
+}
+
+/// The physics time step MJCF `text` writes itself (its last `<option timestep>`), s: `None`
+/// where it writes none (MuJoCo would take its default, 0.002 s) or writes one that is not a
+/// number (which mjcf-rs refuses). The file's own text only: an `<option>` in an
+/// `<include>`d file is not seen. What [`load`] keeps as [`RobotModel::timestep`].
+pub fn written_timestep(text: &str) -> Option<f64> {
+    tree::Written::scan(text)
+        .timestep
+        .and_then(|t| t.trim().parse().ok())
 }
 
 /// Whether XML `text` is MJCF: its root element is `<mujoco>`.

@@ -17,17 +17,20 @@ use rapier3d_urdf::urdf_rs;
 use super::geoms;
 use crate::urdf::UrdfError;
 
-/// What the file writes itself (mjcf-rs fills defaults in): whether `<option timestep>` is
-/// given.
+/// What the file writes itself (mjcf-rs fills defaults in): `<option timestep>` where it is
+/// given (the last one written), as written.
 pub(super) struct Written {
-    pub timestep: bool,
+    pub timestep: Option<String>,
 }
 
 impl Written {
     pub fn scan(text: &str) -> Self {
-        let timestep = roxmltree::Document::parse(text).is_ok_and(|doc| {
+        let timestep = roxmltree::Document::parse(text).ok().and_then(|doc| {
             doc.descendants()
-                .any(|n| n.has_tag_name("option") && n.attribute("timestep").is_some())
+                .filter(|n| n.has_tag_name("option"))
+                .filter_map(|n| n.attribute("timestep"))
+                .last()
+                .map(str::to_owned)
         });
         Written { timestep }
     }

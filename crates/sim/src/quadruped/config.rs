@@ -23,7 +23,8 @@ pub struct ServoConfig {
     /// Override of every leg joint's `<dynamics damping>`, N m s/rad.
     pub damping_nms: Option<Real>,
     /// Replace placeholder URDF values (zero or absurd effort, speed under 1 rad/s, damping
-    /// that eats the whole torque) by an Aibo-class servo scaled to the robot, with a warning.
+    /// that eats the whole torque) by a stand-in servo scaled to the robot (the Aibo's torque,
+    /// a quadruped servo's speed: [`STAND_IN_SPEED`](super::STAND_IN_SPEED)), with a warning.
     /// Off: such values are refused (or, for damping, kept with a warning).
     pub replace_placeholders: bool,
     /// The PD loop tracks the targets' velocity as well as their position, as a servo
@@ -145,7 +146,8 @@ impl Default for FallConfig {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct QuadrupedConfig {
-    /// Physics time step, s.
+    /// Physics time step, s. A gait config that sets none takes an MJCF robot's `<option
+    /// timestep>` instead, with the control substeps that keep 100 Hz control (kestrel-tasks).
     pub dt: Real,
     /// rapier solver iterations per step.
     pub solver_iterations: usize,

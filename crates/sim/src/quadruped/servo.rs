@@ -46,10 +46,9 @@ pub const AUTO_KP_ERROR_RAD: Real = 0.1;
 ///
 /// A placeholder is a value no walking robot's servo has: an effort of zero or over 100 times
 /// the torque that holding the whole robot on one straight leg needs, a speed under 1 rad/s,
-/// or damping that would absorb the whole torque below the speed limit. Its stand-in is the
-/// Aibo-class servo of `assets/aibo.urdf` (1.2 N m, 6 rad/s, 0.02 N m s/rad) scaled to the
-/// robot: torque with weight x leg length, speed with 1 / sqrt(leg length) (equal Froude
-/// number), damping as a tenth of torque / speed.
+/// or damping that would absorb the whole torque below the speed limit. Its stand-in has the
+/// torque of the Aibo-class servo of `assets/aibo.urdf` (1.2 N m) scaled with weight x leg
+/// length, the speed of [`STAND_IN_SPEED`] and damping of a tenth of torque / speed.
 pub(crate) fn servos(
     model: &RobotModel,
     legs: &Legs,
@@ -105,7 +104,19 @@ fn dry_friction(j: &crate::urdf::Joint, model: &RobotModel) -> Real {
     }
 }
 
-/// The Aibo-class servo scaled to a robot: what stands in for placeholder values.
+/// A stand-in servo's no-load speed, in units of sqrt(g / leg length) (the same at equal
+/// Froude number for every size of robot).
+///
+/// Why this value: it is the slowest of the real servos kestrel walks (in these units: the
+/// industrial robot's 2.49-2.98, the Unitree A1's 4.29, the Go2's 3.31-6.35), where the Aibo's
+/// 6 rad/s is 0.70. An Aibo-speed stand-in left the Pupper and the ERS-7 at Froude 0.064 and
+/// 0.072, held by the target speed limit (half the no-load speed) on every joint. Torques
+/// need no such choice: in units of weight x leg length the Aibo's (0.61) is among the real
+/// servos' (0.34-0.66).
+pub const STAND_IN_SPEED: Real = 2.5;
+
+/// The Aibo-class servo's torque scaled to a robot, with a quadruped servo's speed: what
+/// stands in for placeholder values.
 struct StandIn {
     effort: Real,
     velocity: Real,
@@ -119,7 +130,7 @@ impl StandIn {
         let leg_len = legs.leg_length();
         Self {
             effort: 1.2 * (mass * leg_len) / (1.51 * 0.1301),
-            velocity: 6.0 * (0.1301 / leg_len.max(0.01)).sqrt(),
+            velocity: STAND_IN_SPEED * (9.81 / leg_len.max(0.01)).sqrt(),
             max_effort: 100.0 * mass * 9.81 * leg_len,
         }
     }
@@ -150,7 +161,7 @@ fn effort_of(
         });
     }
     warnings.push(format!(
-        "{el}: effort {effort} N m looks like a placeholder; {:.3} N m (an Aibo-class servo scaled to this robot) stands in",
+        "{el}: effort {effort} N m looks like a placeholder; {:.3} N m (a stand-in servo scaled to this robot) stands in",
         stand_in.effort
     ));
     Ok(stand_in.effort)

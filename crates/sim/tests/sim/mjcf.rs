@@ -36,6 +36,17 @@ fn the_idioms_file_loads_as_a_quadruped_of_its_written_mass() {
 }
 
 #[test]
+fn the_written_timestep_is_the_files_own_and_absent_where_it_writes_none() {
+    let text = std::fs::read_to_string(fixture()).unwrap();
+    assert_eq!(mjcf::written_timestep(&text), Some(0.004));
+    // mjcf-rs fills MuJoCo's 0.002 s in where the file writes none; the written step does not.
+    let none = r#"<mujoco><option cone="elliptic"/><worldbody/></mujoco>"#;
+    assert_eq!(mjcf::written_timestep(none), None);
+    let model = mjcf::load_str("none.xml", none, &LoadOptions::default());
+    assert!(model.map_or(true, |m| m.timestep.is_none()));
+}
+
+#[test]
 fn a_geom_that_sets_its_pos_keeps_its_class_euler() {
     // The hip housing's class turns its cylinder about x by 90 degrees; each hip geom sets
     // its own pos. mjcf-rs 0.36.1 as published dropped the class's euler there

@@ -321,3 +321,33 @@ fn standing_still_costs_almost_no_work_and_walks_nowhere_on_its_heading() {
     assert!(settle.sideways_m.abs() < 0.02, "{settle:?}");
     assert!(settle.heading_change_rad.abs() < 0.02, "{settle:?}");
 }
+
+#[test]
+fn placeholder_servos_get_a_quadruped_servos_speed_and_the_aibos_torque() {
+    use kestrel_sim::quadruped::{AIBO_URDF, QuadrupedRobot, STAND_IN_SPEED};
+    let config = QuadrupedConfig::default();
+    let real = QuadrupedRobot::aibo(&config).unwrap();
+    // The ERS-7 file's idiom: absurd torque at 0.5 rad/s on every leg joint.
+    let text = AIBO_URDF.replace(
+        r#"effort="1.2" velocity="6.0""#,
+        r#"effort="1000" velocity="0.5""#,
+    );
+    let model = kestrel_sim::urdf::load_str("placeholders.urdf", &text, &config.load_options(&[]));
+    let stand_in = QuadrupedRobot::from_model(model.unwrap(), &config).unwrap();
+    let leg = stand_in.legs.leg_length();
+    let weight_leg = stand_in.model.mass() * leg;
+    for (s, r) in stand_in.servos.iter().zip(&real.servos) {
+        // The file's own servo is kept; the placeholder's speed is STAND_IN_SPEED in units
+        // of sqrt(g / leg length), its torque the Aibo's per weight x leg length.
+        assert_eq!((r.effort, r.velocity), (1.2, 6.0));
+        let speed = s.velocity / (9.81 / leg).sqrt();
+        assert!((speed - STAND_IN_SPEED).abs() < 1e-4, "{s:?}");
+        assert!(
+            (s.effort / weight_leg - 1.2 / (1.51 * 0.1301)).abs() < 1e-3,
+            "{s:?}"
+        );
+        assert!(s.velocity > 2.0 * r.velocity, "{s:?}");
+    }
+    let w = stand_in.warnings.join("\n");
+    assert!(w.contains("looks like a placeholder"), "{w}");
+}

@@ -436,6 +436,10 @@ impl ConfigFile for GaitConfig {
         self.robot.resolve_paths(base, is_overridden);
     }
 
+    fn resolve_defaults(&mut self, is_set: &dyn Fn(&str) -> bool) -> Result<(), KeyError> {
+        self.timestep_from_robot(is_set)
+    }
+
     fn validate(&self) -> Result<(), KeyError> {
         self.robot.validate().map_err(|e| e.within("robot"))?;
         self.env.validate().map_err(|e| e.within("env"))?;
@@ -455,8 +459,13 @@ impl ConfigFile for GaitConfig {
     }
 }
 
+mod timestep;
+
 #[cfg(test)]
 mod tests;
 
 #[cfg(test)]
 mod robot_tests;
+
+#[cfg(test)]
+mod timestep_tests;
