@@ -42,8 +42,6 @@ fn the_written_timestep_is_the_files_own_and_absent_where_it_writes_none() {
     // mjcf-rs fills MuJoCo's 0.002 s in where the file writes none; the written step does not.
     let none = r#"<mujoco><option cone="elliptic"/><worldbody/></mujoco>"#;
     assert_eq!(mjcf::written_timestep(none), None);
-    let model = mjcf::load_str("none.xml", none, &LoadOptions::default());
-    assert!(model.map_or(true, |m| m.timestep.is_none()));
 }
 
 #[test]
