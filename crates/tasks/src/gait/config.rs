@@ -462,6 +462,10 @@ impl ConfigFile for GaitConfig {
         self.robot.resolve_paths(base, is_overridden);
     }
 
+    fn resolve_defaults(&mut self, is_set: &dyn Fn(&str) -> bool) -> Result<(), KeyError> {
+        self.timestep_from_robot(is_set)
+    }
+
     fn input_files(&self) -> Vec<(String, PathBuf)> {
         vec![(self.robot.key().to_owned(), self.robot.file().path)]
     }
@@ -490,8 +494,13 @@ impl Covers<QuadrupedConfig> for GaitConfig {
     }
 }
 
+mod timestep;
+
 #[cfg(test)]
 mod tests;
 
 #[cfg(test)]
 mod robot_tests;
+
+#[cfg(test)]
+mod timestep_tests;
