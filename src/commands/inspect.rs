@@ -85,6 +85,8 @@ fn derive(task: &GaitTask, config: String) -> Derived {
         .iter()
         .flat_map(|leg| leg.joints)
         .zip(robot.servos.iter().zip(limits))
+        // An absent slot (a leg without abduction) has no servo.
+        .filter_map(|(j, servo)| Some((j?, servo)))
         .map(|(j, (s, limit))| ServoReport {
             joint: robot.model.joints[j].name.clone(),
             effort_nm: s.effort,

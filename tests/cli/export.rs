@@ -8,7 +8,7 @@ use std::path::Path;
 
 use kestrel_config::file::load;
 use kestrel_sim::run_episode;
-use kestrel_tasks::gait::{GaitPlayback, PlaybackPolicy, joint_names};
+use kestrel_tasks::gait::{GaitPlayback, PlaybackPolicy, joint_names, joint_slots};
 use kestrel_tasks::{GaitConfig, GaitTask, Task};
 
 /// A short gait run (one iteration of two policies, one 3 s held-out episode) in `dir`.
@@ -95,6 +95,7 @@ fn read_export(out: &Path, task: &GaitTask) -> GaitPlayback {
     );
     GaitPlayback {
         joint_names: joints,
+        joint_slots: joint_slots(task.robot()),
         control_dt_s: float("control_dt_s"),
         period_s: float("period_s"),
         stand: stand[0],

@@ -19,3 +19,4 @@ mod inspect;
 mod mpi;
 mod reliability;
 mod replay;
+mod two_joint;

@@ -85,7 +85,14 @@ impl LegIk {
             error_m: Real::INFINITY,
         };
         for _ in 0..self.settings.max_iterations {
-            let (foot, cols) = self.chain.foot_jacobian(q);
+            let (foot, mut cols) = self.chain.foot_jacobian(q);
+            // A locked joint (an absent abduction) takes no share of the step: the others
+            // then solve exactly in the plane they move the foot in.
+            for (k, col) in cols.iter_mut().enumerate() {
+                if self.chain.is_locked(k) {
+                    *col = Vector::ZERO;
+                }
+            }
             let e = target - foot;
             let err = e.length();
             if err < best.error_m {

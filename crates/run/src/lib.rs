@@ -116,6 +116,9 @@ pub fn run<T: Task>(
         first_iteration: run.search.state().iteration,
         evaluator,
     });
+    for note in run.task.notes() {
+        observer.warning(&note);
+    }
     let finish = search(&mut run, evaluator, observer, stop);
     observer.search_ended();
     let total = run.task.search_config().iterations;

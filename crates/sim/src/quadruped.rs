@@ -3,8 +3,11 @@
 //!
 //! Build once with [`QuadrupedEnv::new`]; every [`Env::reset`] clones the robot's sets from
 //! the template and adds the scenario's ground (terrain and friction drawn from the seed).
-//! An action is 12 joint position targets, legs in [`LegPosition::ALL`] order, three joints
-//! each from the body outwards. The reward is forward progress (m) of the torso along the
+//! An action is 12 joint position targets, legs in [`LegPosition::ALL`] order, three joint
+//! slots each from the body outwards (abduction, hip pitch, knee). A leg without abduction
+//! (two hinges) keeps its abduction slot: absent, it has no joint, its target is ignored and
+//! its observed angle and speed are 0 ([`Legs::actuated_slots`](crate::urdf::Legs::actuated_slots)
+//! says which slots are real). The reward is forward progress (m) of the torso along the
 //! walking direction at reset. A fall (torso roll or pitch past `fall.max_tilt_deg`, or the
 //! hips below `fall.min_height_m`) or a divergence (NaN) terminates the episode; it never
 //! panics.
@@ -70,7 +73,7 @@ pub struct QuadrupedObservation {
     pub torso_linvel: [Real; 3],
     /// Torso angular velocity in the world, rad/s.
     pub torso_angvel: [Real; 3],
-    /// Leg joint angles, rad (leg-major, [`LegPosition::ALL`] order).
+    /// Leg joint angles, rad (leg-major, [`LegPosition::ALL`] order; an absent slot 0).
     pub joint_positions: [Real; 12],
     /// Leg joint speeds, rad/s.
     pub joint_velocities: [Real; 12],

@@ -81,6 +81,13 @@ pub trait Task: Sized + Sync {
     /// Runs and records one episode of `params` on scenario `seed`.
     fn watch(&self, params: &[f64], seed: u64) -> Result<Self::Watched, TaskError>;
 
+    /// What a run should tell its user about how the task was set up: e.g. parameters the
+    /// robot leaves no choice of, held fixed rather than searched. Told as warnings when a
+    /// run starts; none by default.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
+
     /// The robot's name, where the task has a robot worth naming in a summary.
     fn robot_name(&self) -> Option<&str> {
         None

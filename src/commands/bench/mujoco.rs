@@ -104,9 +104,12 @@ fn setup(objective: &GaitObjective, targets: &[[f32; 12]]) -> Value {
     let robot = objective.robot();
     let config = objective.env_config();
     let model = &robot.model;
+    // Actuated slots only: a leg without abduction has no joint for the script to drive.
+    let slots = robot.legs.actuated_slots();
     let joints = robot.legs.legs.iter().flat_map(|leg| leg.joints);
     let servos: Vec<Value> = joints
         .zip(&robot.servos)
+        .filter_map(|(j, s)| Some((j?, s)))
         .map(|(j, s)| {
             json!({
                 "joint": model.joints[j].name,
@@ -132,7 +135,10 @@ fn setup(objective: &GaitObjective, targets: &[[f32; 12]]) -> Value {
         "dt": config.dt,
         "control_substeps": config.control_substeps,
         "friction": 0.5 * (config.friction[0] + config.friction[1]),
-        "targets": targets,
+        "targets": targets
+            .iter()
+            .map(|row| (0..12).filter(|&i| slots[i]).map(|i| row[i]).collect())
+            .collect::<Vec<Vec<f32>>>(),
         "repeats": REPEATS,
     })
 }

@@ -13,7 +13,8 @@ pub fn trajectory(gait: &GaitPlayback) -> String {
     let clock = Clock::of(gait);
     let mut out = format!("segment,time_s,{}\n", gait.joint_names.join(","));
     let mut row = |segment: &str, ns: u64, q: &[f32; 12]| {
-        let angles: Vec<String> = q.iter().map(f32::to_string).collect();
+        // The actuated joints' columns only (no absent abduction).
+        let angles: Vec<String> = gait.actuated(q).map(f32::to_string).collect();
         let _ = writeln!(out, "{segment},{},{}", seconds(ns), angles.join(","));
     };
     row("stand", 0, &gait.stand);
@@ -33,7 +34,7 @@ pub fn joints(gait: &GaitPlayback) -> String {
         "joint,lower_rad,upper_rad,kp_nm_per_rad,kd_nm_s_per_rad,effort_nm,\
          no_load_speed_rad_s,damping_nm_s_per_rad\n",
     );
-    for (name, s) in gait.joint_names.iter().zip(&gait.servos) {
+    for (name, s) in gait.joint_names.iter().zip(gait.actuated(&gait.servos)) {
         let _ = writeln!(
             out,
             "{name},{},{},{},{},{},{},{}",

@@ -23,7 +23,7 @@ fn trajectory(gait: &GaitPlayback, what: &str, points: &[(u64, &[f32; 12])]) -> 
     }
     out.push_str("points:\n");
     for (ns, q) in points {
-        let positions: Vec<String> = q.iter().map(|v| v.to_string()).collect();
+        let positions: Vec<String> = gait.actuated(q).map(|v| v.to_string()).collect();
         let _ = write!(
             out,
             "  - positions: [{}]\n    velocities: []\n    accelerations: []\n    effort: []\n    \
@@ -75,11 +75,11 @@ pub fn joints(gait: &GaitPlayback) -> String {
         let _ = writeln!(out, "  - {name}");
     }
     out.push_str("gains:\n");
-    for (name, s) in gait.joint_names.iter().zip(&gait.servos) {
+    for (name, s) in gait.joint_names.iter().zip(gait.actuated(&gait.servos)) {
         let _ = writeln!(out, "  {name}: {{p: {}, d: {}, i: 0.0}}", s.kp, s.kd);
     }
     out.push_str("limits:\n");
-    for (name, s) in gait.joint_names.iter().zip(&gait.servos) {
+    for (name, s) in gait.joint_names.iter().zip(gait.actuated(&gait.servos)) {
         let _ = writeln!(
             out,
             "  {name}: {{lower: {}, upper: {}, effort: {}, velocity: {}, damping: {}}}",

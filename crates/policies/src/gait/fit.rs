@@ -25,8 +25,14 @@ impl GaitLocus {
         let length = legs.leg_length();
         let mut base = Self::default_for_leg_length(length);
         let [front, rear] = natural_outward_offsets(legs);
-        base.front_locus_y += front;
-        base.rear_locus_y += rear;
+        if legs.all_have_abduction() {
+            base.front_locus_y += front;
+            base.rear_locus_y += rear;
+        } else {
+            // Legs without abduction keep their feet in their sagittal planes: the loci
+            // there ([`GaitLocus::lateral_fixed`]).
+            [base.front_locus_y, base.rear_locus_y] = [front, rear];
+        }
         let mut best = (worst_ik_error(legs, &base, 40), base);
         for step_scale in [1.0, 0.8, 0.6] {
             let mut locus = base;

@@ -62,6 +62,23 @@ impl GaitLocus {
         (lower.to_array(), upper.to_array())
     }
 
+    /// The parameters a robot's legs leave no choice of, with the value each is held at
+    /// (`None` where every leg has an abduction joint): a leg of hip pitch and knee walks in
+    /// its sagittal plane whatever the lateral parameters ask, so its feet stay at their
+    /// natural outward offsets (`front_locus_y`, `rear_locus_y`) and the loci are not skewed
+    /// (`locus_skew` 0). Searched, they would move nothing but the IK error.
+    pub fn lateral_fixed(legs: &Legs) -> Option<[(&'static str, Real); 3]> {
+        if legs.all_have_abduction() {
+            return None;
+        }
+        let [front, rear] = natural_outward_offsets(legs);
+        Some([
+            ("front_locus_y", front),
+            ("rear_locus_y", rear),
+            ("locus_skew", 0.0),
+        ])
+    }
+
     /// Each parameter's search scale for a robot with legs `leg_length_m` long: the unit of
     /// perturbations and steps (metres for lengths, seconds for the period), the Aibo's
     /// scaled by leg length (the period by its square root).

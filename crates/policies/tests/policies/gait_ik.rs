@@ -191,3 +191,62 @@ fn speed_limited_targets_never_outrun_the_limits_and_follow_slow_loci_exactly() 
         assert!(peak.iter().all(|v| *v <= 3.0 * 1.0001), "{peak:?}");
     }
 }
+
+fn two_joint() -> String {
+    format!(
+        "{}/../sim/tests/fixtures/two_joint_quadruped.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn ik_solves_a_two_joint_leg_in_its_sagittal_plane() {
+    // Hip pitch and knee: the foot reaches any reachable point of the leg's plane, the
+    // absent abduction slot staying at 0.
+    check_workspace(&two_joint());
+    let r = robot(&two_joint());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for leg in &r.legs.legs {
+        let ik = LegIk::new(leg.chain);
+        let hip = leg.chain.hip();
+        for _ in 0..200 {
+            // A point of the plane through the hip across the leg's lateral axis, 0.12 to
+            // 0.26 m from the hip (thigh and shin are 0.15 m), below it.
+            let reach = 0.12 + 0.14 * rng.random::<f32>();
+            let angle = (rng.random::<f32>() - 0.5) * 1.2;
+            let target = hip + reach * rapier3d::math::Vector::new(angle.sin(), 0.0, -angle.cos());
+            let sol = ik.solve(target, [0.0, 0.0, -1.0]);
+            assert_eq!(sol.q[0], 0.0, "the absent slot stays at 0");
+            let reached = leg.chain.foot_position(sol.q).distance(target);
+            assert!(
+                reached < 1e-3,
+                "{:?} {target:?}: {reached} {sol:?}",
+                leg.position
+            );
+        }
+    }
+}
+
+#[test]
+fn the_default_gait_of_legs_without_abduction_keeps_the_feet_in_their_planes() {
+    let r = robot(&two_joint());
+    let locus = GaitLocus::default_for(&r.legs);
+    assert_eq!(locus.locus_skew, 0.0);
+    let fixed = GaitLocus::lateral_fixed(&r.legs).expect("no abduction: lateral fixed");
+    assert_eq!(fixed[0], ("front_locus_y", locus.front_locus_y));
+    assert_eq!(fixed[1], ("rear_locus_y", locus.rear_locus_y));
+    assert!(GaitLocus::lateral_fixed(&robot(&aibo()).legs).is_none());
+    let mut g = GaitController::new(&r.legs, locus).unwrap();
+    for i in 0..100 {
+        let t = locus.period * i as f32 / 100.0;
+        let q = g.targets(t);
+        for (l, leg) in r.legs.legs.iter().enumerate() {
+            let foot = leg
+                .chain
+                .foot_position([q[3 * l], q[3 * l + 1], q[3 * l + 2]]);
+            let err = foot.distance(g.foot_target(l, t));
+            assert!(err < 1e-3, "leg {l} t {t}: {err}");
+            assert_eq!(q[3 * l], 0.0);
+        }
+    }
+}

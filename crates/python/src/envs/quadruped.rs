@@ -154,12 +154,18 @@ impl Sim for QuadrupedEnv {
     }
 }
 
-/// The names of the 12 leg joints, in action order.
+/// The names of the 12 leg joint slots, in action order. The action stays 12 wide for legs
+/// without abduction: an absent slot (`LEG_abduction_absent`, bounds [0, 0]) drives nothing.
 fn joint_names(robot: &QuadrupedRobot) -> Vec<String> {
     robot
         .legs
         .legs
         .iter()
-        .flat_map(|leg| leg.joints.map(|j| robot.model.joints[j].name.clone()))
+        .flat_map(|leg| {
+            leg.joints.map(|j| match j {
+                Some(j) => robot.model.joints[j].name.clone(),
+                None => format!("{}_abduction_absent", leg.position.name()),
+            })
+        })
         .collect()
 }

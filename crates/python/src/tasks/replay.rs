@@ -203,8 +203,11 @@ pub fn replay_setup(objective: &GaitObjective) -> ReplaySetup {
     let model = &robot.model;
     let legs = &robot.legs;
     let joints = legs.legs.iter().flat_map(|leg| leg.joints);
+    // Actuated joints only: a leg without abduction has no joint for a replay to drive
+    // (its targets keep the absent slot, held at 0).
     let servos = joints
         .zip(&robot.servos)
+        .filter_map(|(j, s)| Some((j?, s)))
         .map(|(j, s)| JointServo {
             joint: model.joints[j].name.clone(),
             effort_nm: s.effort,

@@ -18,17 +18,19 @@ pub struct BodyShapes {
 /// The display shapes of the 13 simulated bodies, in [`Handles::bodies`] order.
 pub(crate) fn body_shapes(model: &RobotModel, legs: &Legs) -> Vec<BodyShapes> {
     let (group, pose) = sim_groups(model, legs);
+    // An absent slot (a leg without abduction) has no body of its own: it is drawn as
+    // nothing, named after the base it sits on.
     let mut out: Vec<BodyShapes> = (0..13)
-        .map(|g| BodyShapes {
-            name: if g == 0 {
-                model.links[model.root].name.clone()
-            } else {
-                let (l, k) = ((g - 1) / 3, (g - 1) % 3);
-                model.links[model.joints[legs.legs[l].joints[k]].child]
-                    .name
-                    .clone()
-            },
-            shapes: Vec::new(),
+        .map(|g| {
+            let slot = (g > 0).then(|| legs.legs[(g - 1) / 3].joints[(g - 1) % 3]);
+            let link = match slot.flatten() {
+                Some(j) => model.joints[j].child,
+                None => model.root,
+            };
+            BodyShapes {
+                name: model.links[link].name.clone(),
+                shapes: Vec::new(),
+            }
         })
         .collect();
     for (l, link) in model.links.iter().enumerate() {
@@ -42,11 +44,11 @@ pub(crate) fn body_shapes(model: &RobotModel, legs: &Legs) -> Vec<BodyShapes> {
     for (l, leg) in legs.legs.iter().enumerate() {
         for k in 0..3 {
             let body = &mut out[1 + 3 * l + k];
-            if !body.shapes.is_empty() {
+            if !body.shapes.is_empty() || leg.joints[k].is_none() {
                 continue;
             }
-            let end = if k < 2 {
-                let next = &model.joints[leg.joints[k + 1]];
+            let end = if let Some(next) = leg.joints.get(k + 1).copied().flatten() {
+                let next = &model.joints[next];
                 (pose[next.parent] * next.origin).translation
             } else {
                 leg.chain.foot
@@ -61,7 +63,8 @@ pub(crate) fn body_shapes(model: &RobotModel, legs: &Legs) -> Vec<BodyShapes> {
     out
 }
 
-/// Per-link group membership: the sim body (0 = base, 1 + 3 * leg + k) and pose in its frame.
+/// Per-link group membership: the sim body (0 = base, 1 + 3 * leg + k) and pose in its frame;
+/// an absent slot's group has no member.
 pub(super) fn sim_groups(model: &RobotModel, legs: &Legs) -> (Vec<usize>, Vec<Pose>) {
     let n = model.links.len();
     let mut group = vec![0usize; n];
@@ -69,7 +72,9 @@ pub(super) fn sim_groups(model: &RobotModel, legs: &Legs) -> (Vec<usize>, Vec<Po
     let mut starts = vec![None; model.joints.len()];
     for (l, leg) in legs.legs.iter().enumerate() {
         for (k, j) in leg.joints.iter().enumerate() {
-            starts[*j] = Some(1 + 3 * l + k);
+            if let Some(j) = j {
+                starts[*j] = Some(1 + 3 * l + k);
+            }
         }
     }
     let mut stack = vec![model.root];

@@ -2,7 +2,8 @@
 //!
 //! The simulated robot has 13 bodies: the base, which lumps every link not moved by a leg
 //! joint (head, tail, sensors: their joints are held at 0), and three bodies per leg, each
-//! lumping its fixed descendants (the foot). Contact shapes are the base's primitives and one
+//! lumping its fixed descendants (the foot). A leg without abduction has two: its absent
+//! slot gets no body and no joint (its place in [`Handles`] holds the base). Contact shapes are the base's primitives and one
 //! sphere per foot only; leg segments do not touch the ground (perf-notes.md: colliders only
 //! on torso and feet, leg masses kept as mass properties).
 
@@ -31,15 +32,19 @@ pub(crate) struct RobotSets {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Handles {
     pub base: RigidBodyHandle,
-    /// Joint handle of each leg joint, in leg order (leg-major).
-    pub joints: [MultibodyJointHandle; 12],
+    /// Joint handle of each leg joint slot, in leg order (leg-major); `None` for an absent
+    /// slot (a leg without abduction).
+    pub joints: [Option<MultibodyJointHandle>; 12],
+    /// A joint of the robot's multibody: how the multibody is found in the set.
+    pub multibody: MultibodyJointHandle,
     /// The lower-leg body of each leg.
     pub shins: [RigidBodyHandle; 4],
     /// The foot sphere of each leg.
     pub feet: [ColliderHandle; 4],
     /// The foot point in the shin body frame.
     pub foot_local: [Vector; 4],
-    /// Every simulated body: the base, then three per leg (leg-major, body outwards).
+    /// Every simulated body: the base, then three per leg (leg-major, body outwards); an
+    /// absent slot holds its parent, the base.
     pub bodies: [RigidBodyHandle; 13],
 }
 
@@ -94,13 +99,20 @@ pub(crate) fn build_sets(
         foot_local[l] = foot;
     }
     set_joint_damping(&mut sets.multibodies, &joints, servos);
-    let joints: [MultibodyJointHandle; 12] = joints.try_into().expect("12 leg joints");
+    let joints: [Option<MultibodyJointHandle>; 12] = joints.try_into().expect("12 leg slots");
+    let multibody = joints
+        .iter()
+        .flatten()
+        .copied()
+        .next()
+        .expect("every leg has a hip pitch and a knee");
     let feet: [ColliderHandle; 4] = feet.try_into().expect("4 feet");
     let mut all_bodies = [base; 13];
     all_bodies[1..].copy_from_slice(&leg_bodies);
     let handles = Handles {
         base,
         joints,
+        multibody,
         shins,
         feet,
         foot_local,
@@ -213,7 +225,8 @@ struct LegChainContext<'a> {
 
 impl LegChainContext<'_> {
     /// Leg `l`'s three bodies (the links of `members[k]` moving with joint k) on servo-driven
-    /// multibody hinges from `base`: their joint handles and bodies, hip first.
+    /// multibody hinges from `base`: their joint handles and bodies, hip first. An absent slot
+    /// gets neither: `None`, and its parent body.
     fn insert(
         &self,
         l: usize,
@@ -222,13 +235,18 @@ impl LegChainContext<'_> {
         base: RigidBodyHandle,
         sets: &mut RobotSets,
         warnings: &mut Vec<String>,
-    ) -> ([MultibodyJointHandle; 3], [RigidBodyHandle; 3]) {
+    ) -> ([Option<MultibodyJointHandle>; 3], [RigidBodyHandle; 3]) {
         let mut parent = base;
         let mut parent_pose = Pose::IDENTITY;
         let mut handles = Vec::with_capacity(3);
         let mut bodies = [base; 3];
         for k in 0..3 {
-            let j = &self.model.joints[leg.joints[k]];
+            let Some(j) = leg.joints[k] else {
+                handles.push(None);
+                bodies[k] = parent;
+                continue;
+            };
+            let j = &self.model.joints[j];
             let frame1 = self.pose[j.parent] * j.origin;
             let world = parent_pose * frame1;
             let mut mp = mass_of(self.model, &members[k]);
@@ -264,7 +282,7 @@ impl LegChainContext<'_> {
                 .multibodies
                 .insert(parent, body, joint, true)
                 .expect("a tree of fresh bodies always forms a multibody");
-            handles.push(handle);
+            handles.push(Some(handle));
             bodies[k] = body;
             parent = body;
             parent_pose = world;
@@ -278,15 +296,20 @@ impl LegChainContext<'_> {
 /// servo's damping and the rotor `armature`.
 fn set_joint_damping(
     multibodies: &mut MultibodyJointSet,
-    joints: &[MultibodyJointHandle],
+    joints: &[Option<MultibodyJointHandle>],
     servos: &[Servo; 12],
 ) {
-    if let Some((mb, _)) = multibodies.get_mut(joints[0]) {
+    if let Some((mb, _)) = joints
+        .iter()
+        .flatten()
+        .next()
+        .and_then(|h| multibodies.get_mut(*h))
+    {
         mb.damping_mut().fill(0.0);
         mb.set_self_contacts_enabled(false);
     }
     for (i, h) in joints.iter().enumerate() {
-        if let Some((mb, link)) = multibodies.get_mut(*h) {
+        if let Some((mb, link)) = h.and_then(|h| multibodies.get_mut(h)) {
             let dof = mb.link(link).map(|l| l.assembly_id());
             if let Some(dof) = dof {
                 mb.damping_mut()[dof] = servos[i].damping;

@@ -19,9 +19,10 @@ pub struct QuadrupedEnv {
     pub(super) config: QuadrupedConfig,
     pub(super) template: RobotSets,
     pub(super) handles: Handles,
-    /// Multibody link index of each leg joint, and its dof index in the generalized vectors.
-    pub(super) links: [usize; 12],
-    pub(super) dofs: [usize; 12],
+    /// Multibody link index of each leg joint, and its dof index in the generalized vectors
+    /// (`None` for an absent slot: a leg without abduction).
+    pub(super) links: [Option<usize>; 12],
+    pub(super) dofs: [Option<usize>; 12],
     pub(super) sets: RobotSets,
     pub(super) ground: Vec<ColliderHandle>,
     pub(super) pipeline: PhysicsPipeline,
@@ -52,12 +53,12 @@ impl QuadrupedEnv {
         let mut warnings = robot.warnings.clone();
         let (template, handles) =
             build::build_sets(&robot.model, &robot.legs, &robot.servos, &mut warnings);
-        let mut links = [0; 12];
-        let mut dofs = [0; 12];
+        let mut links = [None; 12];
+        let mut dofs = [None; 12];
         for (i, h) in handles.joints.iter().enumerate() {
-            if let Some((mb, link)) = template.multibodies.get(*h) {
-                links[i] = link;
-                dofs[i] = mb.link(link).map_or(0, |l| l.assembly_id());
+            if let Some((mb, link)) = h.and_then(|h| template.multibodies.get(h)) {
+                links[i] = Some(link);
+                dofs[i] = Some(mb.link(link).map_or(0, |l| l.assembly_id()));
             }
         }
         let params = IntegrationParameters {
@@ -150,7 +151,7 @@ impl QuadrupedEnv {
     pub fn multibody_damping(&self) -> Vec<Real> {
         self.sets
             .multibodies
-            .get(self.handles.joints[0])
+            .get(self.handles.multibody)
             .map(|(mb, _)| mb.damping().iter().copied().collect())
             .unwrap_or_default()
     }
@@ -232,11 +233,13 @@ impl Env for QuadrupedEnv {
             crate::terrain::TerrainConfig::Rough { amplitude_m, .. } => 0.5 * amplitude_m,
         };
         let lift = ground_top - lowest + 0.002;
-        if let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) {
+        if let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.multibody) {
             let mut disp = vec![0.0; mb.ndofs()];
             disp[super::BASE_HEIGHT] = lift;
-            for i in 0..12 {
-                disp[self.dofs[i]] = q0[i];
+            for (dof, q) in self.dofs.iter().zip(q0) {
+                if let Some(dof) = dof {
+                    disp[*dof] = q;
+                }
             }
             mb.apply_displacements(&disp);
             mb.forward_kinematics(&self.sets.bodies, false);

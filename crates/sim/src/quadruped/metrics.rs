@@ -51,11 +51,11 @@ pub(super) struct Accumulators {
 impl QuadrupedEnv {
     /// The motors' power over the physics step just taken.
     pub(super) fn record_power(&mut self) {
-        let Some((mb, _)) = self.sets.multibodies.get(self.handles.joints[0]) else {
+        let Some((mb, _)) = self.sets.multibodies.get(self.handles.multibody) else {
             return;
         };
         let velocity = mb.generalized_velocity();
-        let velocities = self.dofs.map(|d| velocity[d]);
+        let velocities = self.dofs.map(|d| d.map_or(0.0, |d| velocity[d]));
         self.acc.travel.record_power(&velocities, self.config.dt);
     }
 

@@ -18,7 +18,8 @@ pub struct QuadrupedRobot {
     pub model: RobotModel,
     /// Its legs and walking frame.
     pub legs: Legs,
-    /// The 12 leg servos.
+    /// The 12 leg servos (leg-major, 3 slots per leg); an absent slot (a leg without
+    /// abduction) holds [`Servo::ABSENT`].
     pub servos: [Servo; 12],
     /// Everything noticed while loading and building.
     pub warnings: Vec<String>,
@@ -51,15 +52,17 @@ impl QuadrupedRobot {
         Self::from_model(model, config)
     }
 
-    /// The file's standing posture of the 12 leg joints (leg-major), where it gives every one
-    /// of them (an MJCF `home` keyframe).
+    /// The file's standing posture of the 12 leg joint slots (leg-major), where it gives
+    /// every actuated one (an MJCF `home` keyframe); absent slots at 0.
     pub fn standing_posture(&self) -> Option<[Real; 12]> {
         let mut q = [0.0; 12];
         for (slot, j) in q
             .iter_mut()
             .zip(self.legs.legs.iter().flat_map(|l| l.joints))
         {
-            *slot = self.model.joints[j].home?;
+            if let Some(j) = j {
+                *slot = self.model.joints[j].home?;
+            }
         }
         Some(q)
     }

@@ -2,7 +2,7 @@
 //! the config (placeholders replaced), and how the env drives them every physics step.
 
 use rapier3d::math::{Pose, Real};
-use rapier3d::prelude::JointAxis;
+use rapier3d::prelude::{JointAxis, MassProperties};
 
 use super::QuadrupedEnv;
 use super::bodies::{mass_of, sim_groups};
@@ -31,6 +31,24 @@ pub struct Servo {
 }
 
 impl Servo {
+    /// The servo of an absent slot (a leg without abduction): no torque, no speed, held at
+    /// 0. Nothing drives it; it keeps the 12 slots of the action.
+    pub const ABSENT: Servo = Servo {
+        effort: 0.0,
+        velocity: 0.0,
+        damping: 0.0,
+        limits: [0.0; 2],
+        kp: 0.0,
+        kd: 0.0,
+        armature: 0.0,
+        friction: 0.0,
+    };
+
+    /// Whether this is an absent slot's servo ([`Self::ABSENT`]).
+    pub fn is_absent(&self) -> bool {
+        *self == Self::ABSENT
+    }
+
     /// `q` moved into the position limits (NaN stays NaN).
     pub fn clamp(&self, q: Real) -> Real {
         // max/min, not clamp: never panics, whatever the limits.
@@ -41,7 +59,7 @@ impl Servo {
 /// The joint error at which an `auto` position gain asks for the servo's whole effort, rad.
 pub const AUTO_KP_ERROR_RAD: Real = 0.1;
 
-/// The 12 leg servos: the URDF's values, or the config's overrides, with placeholders
+/// The 12 leg servos (an absent slot's [`Servo::ABSENT`]): the URDF's values, or the config's overrides, with placeholders
 /// replaced when `servo.replace_placeholders` is set (the default).
 ///
 /// A placeholder is a value no walking robot's servo has: an effort of zero or over 100 times
@@ -57,24 +75,16 @@ pub(crate) fn servos(
     warnings: &mut Vec<String>,
 ) -> Result<[Servo; 12], UrdfError> {
     let stand_in = StandIn::for_robot(model, legs);
-    let armatures = legs
-        .legs
-        .each_ref()
-        .map(|leg| leg.joints.map(|j| armature_of(&model.joints[j], config)));
+    let armatures = legs.legs.each_ref().map(|leg| {
+        leg.joints
+            .map(|j| j.map_or(0.0, |j| armature_of(&model.joints[j], config)))
+    });
     let inertias = leg_inertias(model, legs, armatures.as_flattened());
-    let mut out = [Servo {
-        effort: 0.0,
-        velocity: 0.0,
-        damping: 0.0,
-        limits: [0.0; 2],
-        kp: 0.0,
-        kd: 0.0,
-        armature: 0.0,
-        friction: 0.0,
-    }; 12];
+    let mut out = [Servo::ABSENT; 12];
     for (l, leg) in legs.legs.iter().enumerate() {
         for k in 0..3 {
-            let j = &model.joints[leg.joints[k]];
+            let Some(j) = leg.joints[k] else { continue };
+            let j = &model.joints[j];
             let effort = effort_of(j, config, &stand_in, model, warnings)?;
             let velocity = velocity_of(j, config, &stand_in, model, warnings)?;
             let damping = damping_of(j, config, effort, velocity, warnings);
@@ -269,13 +279,20 @@ fn leg_inertias(model: &RobotModel, legs: &Legs, armature: &[Real]) -> [Real; 12
         let mut bodies = Vec::with_capacity(3);
         let mut parent_pose = Pose::IDENTITY;
         for (k, frame) in frames.iter_mut().enumerate() {
-            let j = &model.joints[leg.joints[k]];
+            // An absent slot: no body, the next joint's frame from the same parent.
+            let Some(j) = leg.joints[k] else {
+                *frame = parent_pose;
+                bodies.push(MassProperties::default());
+                continue;
+            };
+            let j = &model.joints[j];
             *frame = parent_pose * pose[j.parent] * j.origin;
             bodies.push(mass_of(model, &members(1 + 3 * l + k)).transform_by(frame));
             parent_pose = *frame;
         }
         for (k, frame) in frames.iter().enumerate() {
-            let axis = frame.rotation * model.joints[leg.joints[k]].axis;
+            let Some(j) = leg.joints[k] else { continue };
+            let axis = frame.rotation * model.joints[j].axis;
             let pivot = frame.translation;
             for body in &bodies[k..] {
                 let lever = (body.local_com - pivot).cross(axis);
@@ -319,13 +336,17 @@ impl QuadrupedEnv {
     #[allow(clippy::needless_range_loop)]
     pub(super) fn drive(&mut self, targets: &[Real; 12], reference: &[Real; 12]) {
         let servo_line = self.config.servo.enabled;
-        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
+        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.multibody) else {
             return;
         };
         for i in 0..12 {
             let s = self.robot.servos[i];
-            let v = mb.generalized_velocity()[self.dofs[i]];
-            let Some(link) = mb.link_mut(self.links[i]) else {
+            // An absent slot (no abduction): nothing to drive, its target ignored.
+            let (Some(link), Some(dof)) = (self.links[i], self.dofs[i]) else {
+                continue;
+            };
+            let v = mb.generalized_velocity()[dof];
+            let Some(link) = mb.link_mut(link) else {
                 continue;
             };
             let q = link.joint.coords()[super::HINGE_ANGLE];

@@ -11,7 +11,7 @@ impl QuadrupedEnv {
     pub fn tilt_torso(&mut self, roll: Real, pitch: Real) {
         let f = self.robot.legs.frame;
         let hips = self.robot.legs.hip_centre();
-        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.joints[0]) else {
+        let Some((mb, _)) = self.sets.multibodies.get_mut(self.handles.multibody) else {
             return;
         };
         let root = *mb.root().local_to_world();
@@ -63,13 +63,16 @@ impl QuadrupedEnv {
             torso_angvel: w.to_array(),
             ..Default::default()
         };
-        if let Some((mb, _)) = self.sets.multibodies.get(self.handles.joints[0]) {
+        if let Some((mb, _)) = self.sets.multibodies.get(self.handles.multibody) {
             let vel = mb.generalized_velocity();
+            // An absent slot (a leg without abduction) reads 0.
             for i in 0..12 {
-                if let Some(link) = mb.link(self.links[i]) {
+                if let Some(link) = self.links[i].and_then(|l| mb.link(l)) {
                     obs.joint_positions[i] = link.joint.coords()[HINGE_ANGLE];
                 }
-                obs.joint_velocities[i] = vel[self.dofs[i]];
+                if let Some(dof) = self.dofs[i] {
+                    obs.joint_velocities[i] = vel[dof];
+                }
             }
         }
         for l in 0..4 {
@@ -100,7 +103,7 @@ impl QuadrupedEnv {
         }
         self.sets
             .multibodies
-            .get(self.handles.joints[0])
+            .get(self.handles.multibody)
             .is_none_or(|(mb, _)| {
                 mb.generalized_velocity()
                     .iter()

@@ -2,7 +2,8 @@
 //!
 //! A leg is a chain of three actuated hinges (revolute or continuous) from the base's rigid
 //! group to a foot, each intermediate rigid group having exactly one actuated child and the
-//! last having none. Links joined by non-actuated joints (fixed, floating, ...) are one rigid
+//! last having none; on a robot with fewer than four such chains, a chain of two hinges (hip
+//! pitch and knee, no abduction) is a leg too, its abduction slot absent. Links joined by non-actuated joints (fixed, floating, ...) are one rigid
 //! group at q = 0. No link or joint name is looked at.
 
 mod candidates;
@@ -16,7 +17,7 @@ use rapier3d::math::{Pose, Real, Vector};
 pub use chain::LegChain;
 
 use super::model::{RobotModel, groups_joined_by};
-use candidates::{Candidate, candidate, hinge_chain, hinges_out, keep_four};
+use candidates::{Candidate, candidate, keep_four, leg_slots};
 use corners::{assign_corners, forward_direction};
 
 /// Where a leg sits on the body.
@@ -99,14 +100,29 @@ impl BodyFrame {
 pub struct Leg {
     /// Where it sits.
     pub position: LegPosition,
-    /// Indices of its three hinges in [`RobotModel::joints`], from the body outwards.
-    pub joints: [usize; 3],
+    /// Indices of its hinges in [`RobotModel::joints`] by slot: abduction, hip pitch, knee
+    /// (body outwards). A leg of two hinges has no abduction joint: slot 0 is `None`, and
+    /// its chain holds that slot as a locked hinge at 0 (no simulated joint, no servo).
+    pub joints: [Option<usize>; 3],
     /// The link carrying the foot point.
     pub foot_link: usize,
     /// Foot contact radius (a sphere on the foot link, else a default 1 cm).
     pub foot_radius: Real,
     /// Its kinematics.
     pub chain: LegChain,
+}
+
+impl Leg {
+    /// Its actuated joints (indices in [`RobotModel::joints`]), body outwards: 3, or 2 for a
+    /// leg without abduction.
+    pub fn actuated_joints(&self) -> impl Iterator<Item = usize> + '_ {
+        self.joints.iter().flatten().copied()
+    }
+
+    /// Whether it has an abduction joint (slot 0).
+    pub fn has_abduction(&self) -> bool {
+        self.joints[0].is_some()
+    }
 }
 
 /// The four legs and the body frame.
@@ -116,6 +132,19 @@ pub struct Legs {
     pub legs: [Leg; 4],
     /// The walking frame.
     pub frame: BodyFrame,
+}
+
+impl Legs {
+    /// Which of the 12 joint slots (leg-major, 3 per leg) hold an actuated joint; an absent
+    /// slot (a missing abduction) has no simulated joint and its target is ignored.
+    pub fn actuated_slots(&self) -> [bool; 12] {
+        std::array::from_fn(|i| self.legs[i / 3].joints[i % 3].is_some())
+    }
+
+    /// Whether every leg has an abduction joint (no leg of two hinges).
+    pub fn all_have_abduction(&self) -> bool {
+        self.legs.iter().all(Leg::has_abduction)
+    }
 }
 
 /// Which axis of the base frame points forward.
@@ -155,16 +184,15 @@ pub(crate) fn rigid_groups(model: &RobotModel) -> (Vec<usize>, Vec<Pose>) {
 pub struct NotAQuadruped(pub String);
 
 /// Find the four legs of a quadruped and the body frame they walk in. Of more than four
-/// three-hinge chains the four with the lowest feet are the legs (with a warning).
+/// chains the four with the lowest feet are the legs (with a warning).
 pub fn find_legs(
     model: &RobotModel,
     forward: ForwardAxis,
     warnings: &mut Vec<String>,
 ) -> Result<Legs, NotAQuadruped> {
     let (head, pose) = rigid_groups(model);
-    let mut candidates: Vec<Candidate> = hinges_out(model, &head, model.root)
+    let mut candidates: Vec<Candidate> = leg_slots(model, &head)
         .into_iter()
-        .filter_map(|j0| hinge_chain(model, &head, j0))
         .map(|js| candidate(model, &head, &pose, js))
         .collect();
     keep_four(model, &mut candidates, warnings)?;

@@ -9,7 +9,8 @@ use super::{ForwardAxis, Geometry, LoadOptions, RobotModel, UrdfError, find_legs
 pub struct LegReport {
     /// `front_left`, `front_right`, `rear_left` or `rear_right`.
     pub name: String,
-    /// Its three joints, body outwards.
+    /// Its actuated joints, body outwards: three, or two (hip pitch and knee) for a leg
+    /// without abduction.
     pub joints: Vec<String>,
     /// The foot link.
     pub foot: String,
@@ -47,9 +48,8 @@ impl RobotReport {
                 .map(|leg| LegReport {
                     name: leg.position.name().to_string(),
                     joints: leg
-                        .joints
-                        .iter()
-                        .map(|j| model.joints[*j].name.clone())
+                        .actuated_joints()
+                        .map(|j| model.joints[j].name.clone())
                         .collect(),
                     foot: model.links[leg.foot_link].name.clone(),
                 })

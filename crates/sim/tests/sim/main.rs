@@ -2,6 +2,7 @@
 
 mod mjcf;
 mod quadruped_env;
+mod two_joint_legs;
 mod urdf_corpus;
 mod urdf_idioms;
 mod urdf_meshes;

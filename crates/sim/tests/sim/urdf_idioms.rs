@@ -179,21 +179,3 @@ fn a_negative_moment_is_refused_even_on_a_negligible_link() {
         "{e}"
     );
 }
-
-#[test]
-fn legs_of_two_joints_are_named_in_the_refusal() {
-    // Hip pitch and knee, no abduction: found, and said to be what kestrel cannot drive.
-    let file = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/fixtures/two_joint_quadruped.urdf"
-    );
-    let report = urdf::inspect(file, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    assert!(report.legs.is_empty());
-    let w = report.warnings.join("\n");
-    assert!(
-        w.contains("found 0 leg(s) of three actuated joints from the base to a foot and 4 of two")
-            && w.contains("\"FL_hip\"")
-            && w.contains("does not simulate yet"),
-        "{w}"
-    );
-}

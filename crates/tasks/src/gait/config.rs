@@ -23,7 +23,8 @@ use crate::params::check_initial;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaitRobotSection {
-    /// The robot's URDF: four legs of three actuated joints are found in its tree.
+    /// The robot's URDF: four legs of three actuated joints (or two: hip pitch and knee)
+    /// are found in its tree.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub urdf: Option<PathBuf>,
     /// The robot's MJCF (MuJoCo XML): legs found as for a URDF; its position actuators,

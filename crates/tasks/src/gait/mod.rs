@@ -15,7 +15,7 @@ pub use config::{
     ObjectiveKind,
 };
 pub use objective::{GaitEpisode, GaitObjective, metric, servo_demand};
-pub use playback::{GaitPlayback, PlaybackPolicy, joint_names, playback};
+pub use playback::{GaitPlayback, PlaybackPolicy, joint_names, joint_slots, playback};
 pub use score::{GaitEvaluation, GaitScore, RobotSize, RobustnessRow, Travel, robustness_settings};
 pub use velocity::{
     Command, Commanded, CommandedSpeed, GRAVITY_M_S2, VelocityWeights, cost_of_transport,
@@ -174,17 +174,33 @@ fn gait_point(params: &[f64]) -> GaitParams<f64> {
     GaitParams::from_slice(params).expect("a gait search point holds the 12 gait parameters")
 }
 
-/// The search space for `robot`'s legs: scales and bounds in proportion to their length.
+/// The search space for `robot`'s legs: scales and bounds in proportion to their length,
+/// the lateral parameters held fixed where legs have no abduction
+/// ([`GaitLocus::lateral_fixed`]).
 fn space_for(robot: &QuadrupedRobot, key: &'static str) -> Result<ParamSpace, TaskError> {
     let leg = robot.legs.leg_length();
     let (lo, hi) = GaitLocus::bounds_for(&robot.legs);
     let widen = |a: [f32; 12]| a.iter().map(|&v| f64::from(v)).collect::<Vec<_>>();
+    let fixed = GaitLocus::lateral_fixed(&robot.legs).unwrap_or_default();
     ParamSpace::new(GaitLocus::search_scale(f64::from(leg)).to_vec())
         .and_then(|s| s.with_bounds(widen(lo), widen(hi)))
+        .and_then(|s| {
+            fixed.iter().try_fold(s, |s, (name, value)| {
+                s.with_fixed(param_index(name), f64::from(*value))
+            })
+        })
         .map_err(|e| TaskError::Robot {
             key,
             source: format!("the legs give no usable gait search space: {e}").into(),
         })
+}
+
+/// The index of a gait parameter by its name.
+fn param_index(name: &str) -> usize {
+    GAIT_PARAM_NAMES
+        .iter()
+        .position(|n| *n == name)
+        .expect("a gait parameter's name")
 }
 
 impl Task for GaitTask {
@@ -234,6 +250,21 @@ impl Task for GaitTask {
 
     fn initial(&self) -> &[f64] {
         &self.initial
+    }
+
+    fn notes(&self) -> Vec<String> {
+        GaitLocus::lateral_fixed(&self.robot().legs)
+            .map(|fixed| {
+                let held: Vec<String> = fixed
+                    .iter()
+                    .map(|(name, value)| format!("{name} = {value:.4}"))
+                    .collect();
+                vec![format!(
+                    "{} fixed, not searched: the legs have no abduction joint (they walk in their sagittal planes)",
+                    held.join(", ")
+                )]
+            })
+            .unwrap_or_default()
     }
 
     fn objective(&self) -> &dyn Objective {

@@ -47,6 +47,7 @@ pub fn servo_demand(controller: &GaitController, robot: &QuadrupedRobot) -> f32 
         .peak_target_speeds(DEMAND_SAMPLES)
         .iter()
         .zip(&robot.servos)
+        .filter(|(_, servo)| !servo.is_absent())
         .map(|(v, servo)| v / servo.velocity)
         .fold(0.0, f32::max)
 }

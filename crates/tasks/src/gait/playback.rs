@@ -24,15 +24,20 @@ use kestrel_policies::GaitController;
 use kestrel_policies::gait::GaitError;
 use kestrel_sim::Policy;
 use kestrel_sim::quadruped::{QuadrupedObservation, QuadrupedRobot, Servo};
+use kestrel_sim::urdf::Leg;
 
 use super::GaitObjective;
 
 /// One gait's joint targets over time, per joint, radians.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GaitPlayback {
-    /// The 12 joints in target order (leg-major: front-left, front-right, rear-left,
-    /// rear-right; body outwards), by their robot-file names.
+    /// The actuated joints in target order (leg-major: front-left, front-right, rear-left,
+    /// rear-right; body outwards), by their robot-file names: 12, or 8 for legs without
+    /// abduction.
     pub joint_names: Vec<String>,
+    /// Each named joint's slot in the 12-wide target rows and servos (the rows keep a slot
+    /// for an absent abduction, held at 0, which no robot joint plays).
+    pub joint_slots: Vec<usize>,
     /// The control period, s: one row of targets per period.
     pub control_dt_s: f32,
     /// The gait's period, s: the cycle repeats with it.
@@ -69,14 +74,22 @@ pub const SETTLED_RAD: f32 = 1e-3;
 /// The most periods the transition may take to settle.
 const MAX_SETTLING_PERIODS: usize = 20;
 
-/// The names of `robot`'s 12 leg joints, in target order.
+/// The names of `robot`'s actuated leg joints, in target order (12, or fewer where legs
+/// lack abduction); [`joint_slots`] gives their slots.
 pub fn joint_names(robot: &QuadrupedRobot) -> Vec<String> {
     robot
         .legs
         .legs
         .iter()
-        .flat_map(|leg| leg.joints.map(|j| robot.model.joints[j].name.clone()))
+        .flat_map(Leg::actuated_joints)
+        .map(|j| robot.model.joints[j].name.clone())
         .collect()
+}
+
+/// The slot in the 12-wide targets of each of [`joint_names`]' joints.
+pub fn joint_slots(robot: &QuadrupedRobot) -> Vec<usize> {
+    let actuated = robot.legs.actuated_slots();
+    (0..12).filter(|&i| actuated[i]).collect()
 }
 
 /// The fewest whole gait periods that close on the control grid (within
@@ -146,6 +159,7 @@ pub fn playback(objective: &GaitObjective, params: &[f64]) -> Result<GaitPlaybac
         .unwrap_or(steps_per_period);
     Ok(GaitPlayback {
         joint_names: joint_names(objective.robot()),
+        joint_slots: joint_slots(objective.robot()),
         control_dt_s: dt,
         period_s: period,
         stand,
@@ -159,6 +173,12 @@ pub fn playback(objective: &GaitObjective, params: &[f64]) -> Result<GaitPlaybac
 }
 
 impl GaitPlayback {
+    /// The named joints' values of a 12-wide row (targets or servos), in
+    /// [`Self::joint_names`] order: the actuated joints only.
+    pub fn actuated<'a, T>(&'a self, row: &'a [T; 12]) -> impl Iterator<Item = &'a T> + 'a {
+        self.joint_slots.iter().map(move |&i| &row[i])
+    }
+
     /// When the cycle starts, s since the robot set off.
     pub fn cycle_start_s(&self) -> f32 {
         self.transition.len() as f32 * self.control_dt_s

@@ -12,7 +12,8 @@ pub struct LegChain {
     pub axes: [Vector; 3],
     /// The foot point in joint 2's frame.
     pub foot: Vector,
-    /// Joint position limits (continuous joints: +-pi).
+    /// Joint position limits (continuous joints: +-pi); [0, 0] for a locked slot (a leg of
+    /// two hinges has no abduction: its slot 0 is a locked hinge with an identity offset).
     pub limits: [[Real; 2]; 3],
 }
 
@@ -53,6 +54,11 @@ impl LegChain {
     /// The hip point (joint 0's origin) in the base frame.
     pub fn hip(&self) -> Vector {
         self.offsets[0].translation
+    }
+
+    /// Whether joint `k` cannot move: its limits are one angle (an absent abduction slot).
+    pub fn is_locked(&self, k: usize) -> bool {
+        self.limits[k][0] == self.limits[k][1]
     }
 
     /// Clamp a configuration into the joint limits.

@@ -4,8 +4,8 @@ use super::super::model::RobotModel;
 
 /// Whether a leg's names say it is a front leg (`Some(true)`) or a rear one, from its
 /// joints' and their child links' names, hip first: the first name that says either wins.
-pub(super) fn named_end(model: &RobotModel, joints: [usize; 3]) -> Option<bool> {
-    joints.iter().find_map(|&j| {
+pub(super) fn named_end(model: &RobotModel, joints: [Option<usize>; 3]) -> Option<bool> {
+    joints.iter().flatten().find_map(|&j| {
         let joint = &model.joints[j];
         end_in_name(&joint.name).or_else(|| end_in_name(&model.links[joint.child].name))
     })
