@@ -3,9 +3,10 @@
 //! The simulated robot has 13 bodies: the base, which lumps every link not moved by a leg
 //! joint (head, tail, sensors: their joints are held at 0), and three bodies per leg, each
 //! lumping its fixed descendants (the foot). A leg without abduction has two: its absent
-//! slot gets no body and no joint (its place in [`Handles`] holds the base). Contact shapes are the base's primitives and one
-//! sphere per foot only; leg segments do not touch the ground (perf-notes.md: colliders only
-//! on torso and feet, leg masses kept as mass properties).
+//! slot gets no body and no joint (its place in [`Handles`] holds the base). Contact shapes
+//! are the base's primitives and one sphere per foot only; leg segments do not touch the
+//! ground (perf-notes.md: colliders only on torso and feet, leg masses kept as mass
+//! properties).
 
 use rapier3d::dynamics::{
     GenericJointBuilder, ImpulseJointSet, JointAxesMask, JointAxis, MotorModel,

@@ -181,7 +181,10 @@ fn space_for(robot: &QuadrupedRobot, key: &'static str) -> Result<ParamSpace, Ta
     let leg = robot.legs.leg_length();
     let (lo, hi) = GaitLocus::bounds_for(&robot.legs);
     let widen = |a: [f32; 12]| a.iter().map(|&v| f64::from(v)).collect::<Vec<_>>();
-    let fixed = GaitLocus::lateral_fixed(&robot.legs).unwrap_or_default();
+    let fixed: Vec<(&str, f32)> = GaitLocus::lateral_fixed(&robot.legs)
+        .into_iter()
+        .flatten()
+        .collect();
     ParamSpace::new(GaitLocus::search_scale(f64::from(leg)).to_vec())
         .and_then(|s| s.with_bounds(widen(lo), widen(hi)))
         .and_then(|s| {
