@@ -210,11 +210,15 @@ fn ik_solves_a_two_joint_leg_in_its_sagittal_plane() {
         let ik = LegIk::new(leg.chain);
         let hip = leg.chain.hip();
         for _ in 0..200 {
-            // A point of the plane through the hip across the leg's lateral axis, 0.12 to
-            // 0.26 m from the hip (thigh and shin are 0.15 m), below it.
-            let reach = 0.12 + 0.14 * rng.random::<f32>();
-            let angle = (rng.random::<f32>() - 0.5) * 1.2;
-            let target = hip + reach * rapier3d::math::Vector::new(angle.sin(), 0.0, -angle.cos());
+            // A point of the leg's plane (through the hip, across its lateral axis) that
+            // hip pitch and knee reach within their limits.
+            let q = [
+                0.0,
+                rng.random::<f32>() * 2.0 - 1.0,
+                -0.4 - 1.6 * rng.random::<f32>(),
+            ];
+            let target = leg.chain.foot_position(q);
+            assert!((target.y - hip.y).abs() < 1e-5, "in the plane: {target:?}");
             let sol = ik.solve(target, [0.0, 0.0, -1.0]);
             assert_eq!(sol.q[0], 0.0, "the absent slot stays at 0");
             let reached = leg.chain.foot_position(sol.q).distance(target);
