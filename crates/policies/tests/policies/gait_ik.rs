@@ -192,3 +192,66 @@ fn speed_limited_targets_never_outrun_the_limits_and_follow_slow_loci_exactly() 
         assert!(peak.iter().all(|v| *v <= 3.0 * 1.0001), "{peak:?}");
     }
 }
+
+fn two_joint() -> String {
+    format!(
+        "{}/../sim/tests/fixtures/two_joint_quadruped.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn ik_solves_a_two_joint_leg_in_its_sagittal_plane() {
+    // Hip pitch and knee: the foot reaches any reachable point of the leg's plane, the
+    // absent abduction slot staying at 0.
+    check_workspace(&two_joint());
+    let r = robot(&two_joint());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for leg in &r.legs.legs {
+        let ik = LegIk::new(leg.chain);
+        let hip = leg.chain.hip();
+        for _ in 0..200 {
+            // A point of the leg's plane (through the hip, across its lateral axis) that
+            // hip pitch and knee reach within their limits.
+            let q = [
+                0.0,
+                rng.random::<f32>() * 2.0 - 1.0,
+                -0.4 - 1.6 * rng.random::<f32>(),
+            ];
+            let target = leg.chain.foot_position(q);
+            assert!((target.y - hip.y).abs() < 1e-5, "in the plane: {target:?}");
+            let sol = ik.solve(target, [0.0, 0.0, -1.0]);
+            assert_eq!(sol.q[0], 0.0, "the absent slot stays at 0");
+            let reached = leg.chain.foot_position(sol.q).distance(target);
+            assert!(
+                reached < 1e-3,
+                "{:?} {target:?}: {reached} {sol:?}",
+                leg.position
+            );
+        }
+    }
+}
+
+#[test]
+fn the_default_gait_of_legs_without_abduction_keeps_the_feet_in_their_planes() {
+    let r = robot(&two_joint());
+    let locus = GaitLocus::default_for(&r.legs);
+    assert_eq!(locus.locus_skew, 0.0);
+    let fixed = GaitLocus::lateral_fixed(&r.legs).expect("no abduction: lateral fixed");
+    assert_eq!(fixed[0], ("front_locus_y", locus.front_locus_y));
+    assert_eq!(fixed[1], ("rear_locus_y", locus.rear_locus_y));
+    assert!(GaitLocus::lateral_fixed(&robot(&aibo()).legs).is_none());
+    let mut g = GaitController::new(&r.legs, locus).unwrap();
+    for i in 0..100 {
+        let t = locus.period * i as f32 / 100.0;
+        let q = g.targets(t);
+        for (l, leg) in r.legs.legs.iter().enumerate() {
+            let foot = leg
+                .chain
+                .foot_position([q[3 * l], q[3 * l + 1], q[3 * l + 2]]);
+            let err = foot.distance(g.foot_target(l, t));
+            assert!(err < 1e-3, "leg {l} t {t}: {err}");
+            assert_eq!(q[3 * l], 0.0);
+        }
+    }
+}

@@ -59,12 +59,12 @@ impl QuadrupedEnv {
             .world
             .physics()
             .multibody_joints
-            .get(self.handles.joints[0])
+            .get(self.handles.multibody)
         else {
             return;
         };
         let velocity = mb.generalized_velocity();
-        let velocities = self.dofs.map(|d| velocity[d]);
+        let velocities = self.dofs.map(|d| d.map_or(0.0, |d| velocity[d]));
         self.acc.travel.record_power(&velocities, self.config.dt);
     }
 

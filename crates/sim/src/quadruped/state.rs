@@ -12,7 +12,7 @@ impl QuadrupedEnv {
         let f = self.robot.legs.frame;
         let hips = self.robot.legs.hip_centre();
         let physics = self.world.physics_mut();
-        let Some((mb, _)) = physics.multibody_joints.get_mut(self.handles.joints[0]) else {
+        let Some((mb, _)) = physics.multibody_joints.get_mut(self.handles.multibody) else {
             return;
         };
         let root = *mb.root().local_to_world();
@@ -68,14 +68,17 @@ impl QuadrupedEnv {
             .world
             .physics()
             .multibody_joints
-            .get(self.handles.joints[0])
+            .get(self.handles.multibody)
         {
             let vel = mb.generalized_velocity();
+            // An absent slot (a leg without abduction) reads 0.
             for i in 0..12 {
-                if let Some(link) = mb.link(self.links[i]) {
+                if let Some(link) = self.links[i].and_then(|l| mb.link(l)) {
                     obs.joint_positions[i] = link.joint.coords()[HINGE_ANGLE];
                 }
-                obs.joint_velocities[i] = vel[self.dofs[i]];
+                if let Some(dof) = self.dofs[i] {
+                    obs.joint_velocities[i] = vel[dof];
+                }
             }
         }
         for l in 0..4 {
@@ -108,7 +111,7 @@ impl QuadrupedEnv {
         }
         physics
             .multibody_joints
-            .get(self.handles.joints[0])
+            .get(self.handles.multibody)
             .is_none_or(|(mb, _)| {
                 mb.generalized_velocity()
                     .iter()

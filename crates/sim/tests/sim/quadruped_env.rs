@@ -328,7 +328,7 @@ fn standing_still_costs_almost_no_work_and_walks_nowhere_on_its_heading() {
 #[test]
 fn placeholder_servos_get_a_quadruped_servos_speed_and_the_aibos_torque() {
     use kestrel_sim::quadruped::{AIBO_URDF, QuadrupedRobot, STAND_IN_SPEED};
-    let config = QuadrupedConfig::default();
+    let config = QuadrupedConfig::default().validated().unwrap();
     let real = QuadrupedRobot::aibo(&config).unwrap();
     // The ERS-7 file's idiom: absurd torque at 0.5 rad/s on every leg joint.
     let text = AIBO_URDF.replace(
