@@ -1,6 +1,7 @@
 //! Legs of two actuated joints (hip pitch and knee, no abduction): found, simulated with
 //! their abduction slot absent (no joint, no servo, its target ignored, its observation 0).
 
+use kestrel_config::Validate;
 use kestrel_sim::Env;
 use kestrel_sim::quadruped::{QuadrupedConfig, QuadrupedEnv, QuadrupedRobot, Servo};
 use kestrel_sim::urdf::{self, LoadOptions};
@@ -41,7 +42,8 @@ fn legs_of_two_joints_are_four_legs_with_their_joints_named() {
 
 #[test]
 fn the_absent_abduction_slot_is_a_locked_hinge_with_no_servo() {
-    let robot = QuadrupedRobot::load(fixture(), &QuadrupedConfig::default()).unwrap();
+    let robot =
+        QuadrupedRobot::load(fixture(), &QuadrupedConfig::default().validated().unwrap()).unwrap();
     assert!(!robot.legs.all_have_abduction());
     let slots = robot.legs.actuated_slots();
     for (i, servo) in robot.servos.iter().enumerate() {
@@ -66,7 +68,7 @@ fn standing(absent: f32) -> (kestrel_sim::quadruped::EpisodeMetrics, Vec<[f32; 1
         episode_s: 1.5,
         ..Default::default()
     };
-    let mut env = QuadrupedEnv::from_urdf(fixture(), config).unwrap();
+    let mut env = QuadrupedEnv::from_urdf(fixture(), config.validated().unwrap()).unwrap();
     let mut target = [0.0; 12];
     for l in 0..4 {
         target[3 * l] = absent;
@@ -99,7 +101,8 @@ fn the_robot_stands_and_an_absent_slot_s_target_is_ignored() {
 
 #[test]
 fn the_simulated_bodies_leave_out_the_absent_slots() {
-    let env = QuadrupedEnv::from_urdf(fixture(), QuadrupedConfig::default()).unwrap();
+    let env = QuadrupedEnv::from_urdf(fixture(), QuadrupedConfig::default().validated().unwrap())
+        .unwrap();
     let shapes = env.body_shapes();
     assert_eq!(shapes.len(), 13);
     let poses = env.body_poses();

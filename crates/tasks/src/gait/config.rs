@@ -9,7 +9,7 @@ use kestrel_config::{ConfigFile, ConfigKind, Covers, KeyError, Validate};
 use kestrel_optim::SearchConfig;
 use kestrel_policies::GAIT_PARAM_NAMES;
 use kestrel_policies::gait::AIBO_LEG_LENGTH_M;
-use kestrel_sim::quadruped::{QuadrupedConfig, Servo};
+use kestrel_sim::quadruped::QuadrupedConfig;
 use kestrel_sim::robot_file::{RobotFile, RobotFormat};
 use serde::{Deserialize, Serialize};
 
@@ -119,42 +119,6 @@ impl GaitRobotSection {
         for dir in &mut self.package_paths {
             resolve(dir, "robot.package_paths", base, is_overridden);
         }
-    }
-}
-
-/// `[policy]`: how the gait's loci become joint targets.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GaitPolicySection {
-    /// Each joint's target moves at most this fraction of its servo's no-load speed
-    /// (`kestrel inspect` shows the speeds); 0: no limit.
-    ///
-    /// Why: a servo on its torque-speed line has no torque left near its no-load speed, so
-    /// a locus that asks for more is not followed; it saturates the servo instead, and the
-    /// feet no longer trace the locus the parameters describe. Held to half the no-load
-    /// speed, the targets stay where the servo keeps half its torque in hand, and a fast
-    /// locus is followed as fast as the servo can (README "## Gait" has the measured effect).
-    pub target_speed_fraction: f32,
-}
-
-impl Default for GaitPolicySection {
-    fn default() -> Self {
-        Self {
-            target_speed_fraction: 0.5,
-        }
-    }
-}
-
-impl GaitPolicySection {
-    /// Each joint's fastest target speed for `servos` (leg-major), rad/s; `None`: no limit.
-    pub fn target_speed_limits(&self, servos: &[Servo; 12]) -> Option<[f32; 12]> {
-        let fraction = self.target_speed_fraction;
-        (fraction > 0.0).then(|| servos.map(|s| fraction * s.velocity))
-    }
-
-    /// Checks the values; keys are relative to `[policy]`.
-    pub fn validate(&self) -> Result<(), KeyError> {
-        non_negative("target_speed_fraction", self.target_speed_fraction)
     }
 }
 
@@ -495,7 +459,10 @@ impl Covers<QuadrupedConfig> for GaitConfig {
     }
 }
 
+mod policy;
 mod timestep;
+
+pub use policy::GaitPolicySection;
 
 #[cfg(test)]
 mod tests;

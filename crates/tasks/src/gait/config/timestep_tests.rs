@@ -22,7 +22,7 @@ fn load_with(dir: &Path, env: &str, set: &[&str]) -> Result<GaitConfig, String> 
     std::fs::write(&path, text).unwrap();
     let overrides: Vec<Override> = set.iter().map(|s| s.parse().unwrap()).collect();
     load::<GaitConfig>(&path, &overrides)
-        .map(|(config, _)| config)
+        .map(|(config, _)| config.into_inner())
         .map_err(|e| e.to_string())
 }
 
