@@ -29,7 +29,7 @@ impl Written {
             doc.descendants()
                 .filter(|n| n.has_tag_name("option"))
                 .filter_map(|n| n.attribute("timestep"))
-                .last()
+                .next_back()
                 .map(str::to_owned)
         });
         Written { timestep }
