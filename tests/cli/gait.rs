@@ -242,3 +242,25 @@ fn bad_gait_input_exits_2_naming_the_key() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("quadruped"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_shipped_gait_configs_load_and_resolve_the_same_step() {
+    // Both gait configs leave env.dt and control_substeps to the default (the MJCF robot's own
+    // step where it writes one): for the Aibo that is 5 ms x 2, 100 Hz control.
+    for (config, kind) in [
+        ("configs/gait.toml", "max-speed"),
+        ("configs/gait-velocity.toml", "velocity"),
+    ] {
+        let o = kestrel(&["gait", "--config", config, "--print-config"]);
+        assert!(o.status.success(), "{config}: {}", stderr(&o));
+        let printed = String::from_utf8(o.stdout).unwrap();
+        let resolved: toml::Value = toml::from_str(&printed).unwrap();
+        assert_eq!(resolved["env"]["dt"].as_float(), Some(0.005), "{config}");
+        assert_eq!(resolved["env"]["control_substeps"].as_integer(), Some(2));
+        assert_eq!(
+            resolved["objective"]["kind"].as_str(),
+            Some(kind),
+            "{config}"
+        );
+    }
+}
