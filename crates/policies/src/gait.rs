@@ -201,25 +201,31 @@ impl GaitLocus {
     /// The foot target of one leg at phase `phase` in [0, 1) (0 = touch-down at the front of
     /// the locus), as (forward, outward, up) offsets from its hip.
     pub fn foot_offset(&self, front: bool, phase: Real) -> Vector {
-        let (h, x0, y0, body) = if front {
+        let (x, z) = self.along_locus(front, phase);
+        let (x0, y0, body) = if front {
             (
-                self.front_locus_height,
                 self.front_locus_x,
                 self.front_locus_y,
                 self.front_body_height,
             )
         } else {
-            (
-                self.rear_locus_height,
-                self.rear_locus_x,
-                self.rear_locus_y,
-                self.rear_body_height,
-            )
+            (self.rear_locus_x, self.rear_locus_y, self.rear_body_height)
+        };
+        Vector::new(x0 + x, y0 + self.locus_skew * x, z - body)
+    }
+
+    /// Where a foot at `phase` is along its locus: (forward of the locus centre, above the
+    /// stance line), m. Stance runs from +`locus_length`/2 to -`locus_length`/2.
+    pub fn along_locus(&self, front: bool, phase: Real) -> (Real, Real) {
+        let h = if front {
+            self.front_locus_height
+        } else {
+            self.rear_locus_height
         };
         let phase = phase.rem_euclid(1.0);
         let beta = self.duty_factor;
         let half = 0.5 * self.locus_length;
-        let (x, z) = if phase < beta {
+        if phase < beta {
             // Stance: straight back along the ground at constant speed.
             (half * (1.0 - 2.0 * phase / beta), 0.0)
         } else {
@@ -227,8 +233,7 @@ impl GaitLocus {
             let s = (phase - beta) / (1.0 - beta);
             let a = std::f32::consts::PI * s;
             (-half * a.cos(), h * a.sin())
-        };
-        Vector::new(x0 + x, y0 + self.locus_skew * x, z - body)
+        }
     }
 
     /// Is a foot at `phase` in stance?

@@ -69,7 +69,7 @@ pub use env::QuadrupedEnv;
 pub use geometry::walking_direction;
 pub use metrics::EpisodeMetrics;
 pub use robot::{AIBO_URDF, QuadrupedRobot};
-pub use servo::{AUTO_KP_ERROR_RAD, STAND_IN_SPEED, Servo};
+pub use servo::{AUTO_KP_ERROR_RAD, MAX_PLAUSIBLE_SPEED, STAND_IN_SPEED, Servo};
 pub use travel::heading_rad;
 
 use crate::urdf::{LegPosition, UrdfError};

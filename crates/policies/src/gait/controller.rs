@@ -28,6 +28,18 @@ pub struct GaitController {
     speed_limits: Option<[Real; 12]>,
     /// The last targets sent and their time: where the next may move from.
     sent: Option<(Real, [Real; 12])>,
+    /// The commanded turn the loci follow ([`Self::with_turn`]); `None` walks straight.
+    turn: Option<Turn>,
+}
+
+/// A turn of constant curvature that every foot's locus follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Turn {
+    /// Path curvature, 1/m, counter-clockwise positive.
+    curvature_per_m: Real,
+    /// Each foot's locus centre in the walking frame (forward, left), relative to the
+    /// centre of the four hips (where the turn is taken about), m.
+    nominal: [[Real; 2]; 4],
 }
 
 impl GaitController {
@@ -62,6 +74,7 @@ impl GaitController {
             worst_error_m: 0.0,
             speed_limits: None,
             sent: None,
+            turn: None,
         };
         c.reset();
         Ok(c)
@@ -73,6 +86,39 @@ impl GaitController {
     /// The first targets of an episode (its starting posture) are not limited.
     pub fn with_target_speed_limits(mut self, rad_s: [Real; 12]) -> Self {
         self.speed_limits = Some(rad_s);
+        self.reset();
+        self
+    }
+
+    /// The same controller walking a turn of `curvature_per_m` (1/m, counter-clockwise
+    /// positive: a commanded yaw rate over the commanded speed): each foot's stance follows
+    /// the arc the ground under it describes in the body's frame while the body walks that
+    /// turn, so a foot at (x, y) from the hips' centre (x forward, y left) sweeps
+    /// (1 - k y, k x) per metre of stride instead of straight back. The inner feet's strides
+    /// shorten, the outer ones' lengthen, and the front and rear feet push sideways in
+    /// opposite directions: the yaw a walk engine's turn input gives. A skew alone cannot:
+    /// it is mirrored left and right, so the two trot pairs' yaw moments cancel over a
+    /// period. A curvature of 0 leaves the controller unchanged, to the bit.
+    pub fn with_turn(mut self, curvature_per_m: Real) -> Self {
+        if curvature_per_m == 0.0 {
+            self.turn = None;
+            return self;
+        }
+        let hips = self.hips.map(|h| self.frame.from_base(h));
+        let centre = hips.iter().fold(Vector::ZERO, |a, h| a + *h) / 4.0;
+        let nominal = std::array::from_fn(|l| {
+            let (x0, y0) = if self.front[l] {
+                (self.locus.front_locus_x, self.locus.front_locus_y)
+            } else {
+                (self.locus.rear_locus_x, self.locus.rear_locus_y)
+            };
+            let hip = hips[l] - centre;
+            [hip.x + x0, hip.y + self.side[l] * y0]
+        });
+        self.turn = Some(Turn {
+            curvature_per_m,
+            nominal,
+        });
         self.reset();
         self
     }
@@ -96,7 +142,13 @@ impl GaitController {
     pub fn foot_target(&self, l: usize, t: Real) -> Vector {
         let phase = t / self.locus.period + self.phase_offset[l];
         let o = self.locus.foot_offset(self.front[l], phase);
-        let body = Vector::new(o.x, self.side[l] * o.y, o.z);
+        let mut body = Vector::new(o.x, self.side[l] * o.y, o.z);
+        if let Some(turn) = &self.turn {
+            let (x, _) = self.locus.along_locus(self.front[l], phase);
+            let [ahead, left] = turn.nominal[l];
+            body.x -= turn.curvature_per_m * left * x;
+            body.y += turn.curvature_per_m * ahead * x;
+        }
         self.hips[l] + self.frame.to_base(body)
     }
 

@@ -3,6 +3,7 @@
 mod gait_explore;
 mod gait_ik;
 mod gait_locus;
+mod gait_turn;
 mod gait_walk;
 mod hover_flight;
 mod hover_integral;

@@ -125,28 +125,57 @@ fn dry_friction(j: &crate::urdf::Joint, model: &RobotModel) -> Real {
 /// servos' (0.34-0.66).
 pub const STAND_IN_SPEED: Real = 2.5;
 
+/// The fastest plausible no-load speed of a leg servo, in units of sqrt(g / leg length):
+/// ten times the fastest real one kestrel walks (the Go2's 6.35). Faster is a placeholder
+/// for "no limit" (Solo's files write 1000 rad/s beside an effort of 1000 N m); a file that
+/// means no limit says so by writing none (MJCF: an infinite speed, kept).
+pub const MAX_PLAUSIBLE_SPEED: Real = 63.5;
+
 /// The Aibo-class servo's torque scaled to a robot, with a quadruped servo's speed: what
-/// stands in for placeholder values.
+/// stands in for placeholder values, and the ranges outside which a file's value is one.
 struct StandIn {
     effort: Real,
     velocity: Real,
     /// The largest plausible effort: 100 times holding the robot on one straight leg.
     max_effort: Real,
+    /// The largest plausible finite speed ([`MAX_PLAUSIBLE_SPEED`]).
+    max_velocity: Real,
 }
 
 impl StandIn {
     fn for_robot(model: &RobotModel, legs: &Legs) -> Self {
         let mass = model.mass();
         let leg_len = legs.leg_length();
+        let speed_unit = (9.81 / leg_len.max(0.01)).sqrt();
         Self {
             effort: 1.2 * (mass * leg_len) / (1.51 * 0.1301),
-            velocity: STAND_IN_SPEED * (9.81 / leg_len.max(0.01)).sqrt(),
+            velocity: STAND_IN_SPEED * speed_unit,
             max_effort: 100.0 * mass * 9.81 * leg_len,
+            max_velocity: MAX_PLAUSIBLE_SPEED * speed_unit,
         }
     }
 }
 
-/// A leg joint's torque limit: the override, the URDF's, or the stand-in for a placeholder.
+/// One servo quantity as [`servo_value`] judges it.
+struct Quantity {
+    /// What it is, as the file names it ("effort", "velocity").
+    name: &'static str,
+    unit: &'static str,
+    /// The config's override.
+    set: Option<Real>,
+    /// The file's value, and whether it is plausible.
+    file: Real,
+    plausible: bool,
+    stand_in: Real,
+    /// What a refusal tells the user to set.
+    key: &'static str,
+    /// Why a kept placeholder cannot run ("is not a servo's torque limit").
+    unusable: &'static str,
+    /// Whether a kept placeholder is refused (a speed is not, with the servo model off).
+    refuse_kept: bool,
+}
+
+/// A leg joint's torque limit: the override, the file's, or the stand-in for a placeholder.
 fn effort_of(
     j: &crate::urdf::Joint,
     config: &QuadrupedConfig,
@@ -154,30 +183,22 @@ fn effort_of(
     model: &RobotModel,
     warnings: &mut Vec<String>,
 ) -> Result<Real, UrdfError> {
-    if let Some(v) = config.servo.effort_nm {
-        return Ok(v);
-    }
-    let effort = j.effort;
-    if !(effort.is_nan() || effort <= 0.0 || effort > stand_in.max_effort) {
-        return Ok(effort);
-    }
-    let el = format!("joint \"{}\" > limit", j.name);
-    if !config.servo.replace_placeholders {
-        return Err(UrdfError::Unusable {
-            file: model.source.clone(),
-            message: format!(
-                "{el}: effort {effort} N m is not a servo's torque limit; set servo.effort_nm or servo.replace_placeholders"
-            ),
-        });
-    }
-    warnings.push(format!(
-        "{el}: effort {effort} N m looks like a placeholder; {:.3} N m (a stand-in servo scaled to this robot) stands in",
-        stand_in.effort
-    ));
-    Ok(stand_in.effort)
+    let e = j.effort;
+    let quantity = Quantity {
+        name: "effort",
+        unit: "N m",
+        set: config.servo.effort_nm,
+        file: e,
+        plausible: !(e.is_nan() || e <= 0.0 || e > stand_in.max_effort),
+        stand_in: stand_in.effort,
+        key: "servo.effort_nm",
+        unusable: "is not a servo's torque limit",
+        refuse_kept: true,
+    };
+    servo_value(j, &quantity, config, model, warnings)
 }
 
-/// A leg joint's no-load speed: the override, the URDF's, or the stand-in for a placeholder.
+/// A leg joint's no-load speed: the override, the file's, or the stand-in for a placeholder.
 fn velocity_of(
     j: &crate::urdf::Joint,
     config: &QuadrupedConfig,
@@ -185,30 +206,55 @@ fn velocity_of(
     model: &RobotModel,
     warnings: &mut Vec<String>,
 ) -> Result<Real, UrdfError> {
-    if let Some(v) = config.servo.velocity_rad_s {
+    let v = j.velocity;
+    let quantity = Quantity {
+        name: "velocity",
+        unit: "rad/s",
+        set: config.servo.velocity_rad_s,
+        file: v,
+        plausible: !(v.is_nan() || v < 1.0 || (v.is_finite() && v > stand_in.max_velocity)),
+        stand_in: stand_in.velocity,
+        key: "servo.velocity_rad_s",
+        unusable: "cannot be a walking servo's speed",
+        refuse_kept: config.servo.enabled,
+    };
+    servo_value(j, &quantity, config, model, warnings)
+}
+
+/// The override, the file's plausible value, or for a placeholder the stand-in (with a
+/// warning) or, with `servo.replace_placeholders` off, the file's value or a refusal.
+fn servo_value(
+    j: &crate::urdf::Joint,
+    q: &Quantity,
+    config: &QuadrupedConfig,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<Real, UrdfError> {
+    if let Some(v) = q.set {
         return Ok(v);
     }
-    let velocity = j.velocity;
-    if !(velocity.is_nan() || velocity < 1.0) {
-        return Ok(velocity);
+    if q.plausible {
+        return Ok(q.file);
     }
     let el = format!("joint \"{}\" > limit", j.name);
-    if !config.servo.replace_placeholders && config.servo.enabled {
+    let (name, value, unit) = (q.name, q.file, q.unit);
+    if !config.servo.replace_placeholders {
+        if !q.refuse_kept {
+            return Ok(value);
+        }
         return Err(UrdfError::Unusable {
             file: model.source.clone(),
             message: format!(
-                "{el}: velocity {velocity} rad/s is too slow to walk; set servo.velocity_rad_s or servo.replace_placeholders"
+                "{el}: {name} {value} {unit} {}; set {} or servo.replace_placeholders",
+                q.unusable, q.key
             ),
         });
     }
-    if !config.servo.replace_placeholders {
-        return Ok(velocity);
-    }
     warnings.push(format!(
-        "{el}: velocity {velocity} rad/s looks like a placeholder; {:.2} rad/s stands in",
-        stand_in.velocity
+        "{el}: {name} {value} {unit} looks like a placeholder; {:.3} {unit} (a stand-in servo scaled to this robot) stands in",
+        q.stand_in
     ));
-    Ok(stand_in.velocity)
+    Ok(q.stand_in)
 }
 
 /// A leg joint's viscous damping: the override, the URDF's, or a tenth of torque / speed

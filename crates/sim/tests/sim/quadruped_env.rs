@@ -354,3 +354,53 @@ fn placeholder_servos_get_a_quadruped_servos_speed_and_the_aibos_torque() {
     let w = stand_in.warnings.join("\n");
     assert!(w.contains("looks like a placeholder"), "{w}");
 }
+
+#[test]
+fn a_speed_no_servo_has_is_a_placeholder_too_and_a_fast_servo_is_kept() {
+    use kestrel_sim::quadruped::{AIBO_URDF, MAX_PLAUSIBLE_SPEED, QuadrupedRobot, STAND_IN_SPEED};
+    let config = QuadrupedConfig::default().validated().unwrap();
+    let load = |velocity: &str| {
+        let text = AIBO_URDF.replace(
+            r#"effort="1.2" velocity="6.0""#,
+            &format!(r#"effort="1.2" velocity="{velocity}""#),
+        );
+        let model = kestrel_sim::urdf::load_str("fast.urdf", &text, &config.load_options(&[]));
+        QuadrupedRobot::from_model(model.unwrap(), &config).unwrap()
+    };
+    // Solo's files: 1000 rad/s (beside 1000 N m), far past any servo.
+    let solo = load("1000");
+    let unit = (9.81 / solo.legs.leg_length()).sqrt();
+    for s in &solo.servos {
+        assert!((s.velocity / unit - STAND_IN_SPEED).abs() < 1e-4, "{s:?}");
+        assert_eq!(s.effort, 1.2);
+    }
+    let w = solo.warnings.join("\n");
+    assert!(
+        w.contains("velocity 1000 rad/s looks like a placeholder"),
+        "{w}"
+    );
+    // Just inside the bound, the file's speed is the servo's.
+    let fast = 0.99 * MAX_PLAUSIBLE_SPEED * unit;
+    let kept = load(&fast.to_string());
+    assert!(
+        kept.servos.iter().all(|s| s.velocity == fast),
+        "{:?}",
+        kept.servos
+    );
+    // Without stand-ins the placeholder is refused, naming the joint and the key.
+    let mut strict = QuadrupedConfig::default();
+    strict.servo.replace_placeholders = false;
+    let strict = strict.validated().unwrap();
+    let text = AIBO_URDF.replace(
+        r#"effort="1.2" velocity="6.0""#,
+        r#"effort="1.2" velocity="1000""#,
+    );
+    let model = kestrel_sim::urdf::load_str("fast.urdf", &text, &strict.load_options(&[]));
+    let err = QuadrupedRobot::from_model(model.unwrap(), &strict)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("> limit: velocity 1000 rad/s") && err.contains("servo.velocity_rad_s"),
+        "{err}"
+    );
+}

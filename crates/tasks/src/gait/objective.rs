@@ -118,13 +118,17 @@ impl GaitObjective {
             .expect("the same robot and config built an env before")
     }
 
-    /// The controller for `params`, or why they are not a valid gait.
+    /// The controller for `params`, or why they are not a valid gait: walking the
+    /// commanded turn, if one is ([`GaitController::with_turn`]).
     pub fn controller(&self, params: &[f64]) -> Result<GaitController, GaitError> {
         let mut a = [0.0; 12];
         for (dst, src) in a.iter_mut().zip(params) {
             *dst = *src as f32;
         }
-        let controller = GaitController::new(&self.robot.legs, GaitLocus::from_array(a))?;
+        let mut controller = GaitController::new(&self.robot.legs, GaitLocus::from_array(a))?;
+        if let Some(c) = self.commanded(params) {
+            controller = controller.with_turn(c.curvature_per_m() as f32);
+        }
         Ok(match self.policy.target_speed_limits(&self.robot.servos) {
             Some(limits) => controller.with_target_speed_limits(limits),
             None => controller,

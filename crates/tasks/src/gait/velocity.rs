@@ -35,6 +35,11 @@
 //! from it. CoT* rather than the measured CoT: a gait that stands still has an unbounded
 //! measured cost of transport, and at the commanded speed the two are equal. The curvature
 //! error is relative and capped so that a path too noisy to fit costs no more than a fall.
+//!
+//! A commanded turn is also the controller's input: its loci follow the commanded circle
+//! ([`GaitController::with_turn`](kestrel_policies::GaitController::with_turn), applied by
+//! [`GaitObjective::controller`](super::objective::GaitObjective::controller)), and the search
+//! tunes the 12 parameters on top.
 
 use kestrel_sim::quadruped::EpisodeMetrics;
 
@@ -66,6 +71,17 @@ pub struct Commanded {
     pub speed_m_s: f64,
     /// Yaw rate, rad/s.
     pub yaw_rate_rad_s: f64,
+}
+
+impl Commanded {
+    /// The commanded path's curvature w* / v*, 1/m (counter-clockwise positive; 0 straight).
+    pub fn curvature_per_m(&self) -> f64 {
+        if self.yaw_rate_rad_s == 0.0 {
+            0.0
+        } else {
+            self.yaw_rate_rad_s / self.speed_m_s.max(f64::MIN_POSITIVE)
+        }
+    }
 }
 
 impl Command {
@@ -141,7 +157,7 @@ fn curvature_error(m: &EpisodeMetrics, commanded: &Commanded) -> f64 {
     if commanded.yaw_rate_rad_s == 0.0 {
         return 0.0;
     }
-    let target = commanded.yaw_rate_rad_s / commanded.speed_m_s.max(f64::MIN_POSITIVE);
+    let target = commanded.curvature_per_m();
     let error = (f64::from(m.path_curvature_per_m) - target).abs() / target.abs();
     error.min(MAX_CURVATURE_ERROR)
 }

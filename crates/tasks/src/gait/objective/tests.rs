@@ -303,3 +303,33 @@ fn pooled_episodes_match_fresh_worlds_on_any_thread_count() {
     }
     assert!(t.pool.idle() >= 1, "episodes ran on pooled worlds");
 }
+
+#[test]
+fn a_commanded_turn_turns_the_gait_that_walks_straight_without_one() {
+    let env = QuadrupedConfig {
+        episode_s: 3.0,
+        ..QuadrupedConfig::default()
+    };
+    let command = |yaw_rate_rad_s: f64| GaitObjectiveSection {
+        kind: super::super::config::ObjectiveKind::Velocity,
+        speed_m_s: Some(0.1),
+        yaw_rate_rad_s: Some(yaw_rate_rad_s),
+        ..Default::default()
+    };
+    let straight = objective(env.clone(), command(0.0));
+    let left = objective(env.clone(), command(0.5));
+    let right = objective(env, command(-0.5));
+    let gait = super::super::default_gait(straight.robot());
+    let turned = |t: &GaitObjective| match t.episode(&gait, 1, &mut ()) {
+        GaitEpisode::Ran(m, _) => {
+            assert!(!m.fell, "{m:?}");
+            m.heading_change_rad
+        }
+        GaitEpisode::Invalid(e) => panic!("{e}"),
+    };
+    // The same loci, commanded a turn each way: the torso turns that way, by well over
+    // what the straight gait drifts.
+    let (s, l, r) = (turned(&straight), turned(&left), turned(&right));
+    assert!(l > 0.2 && r < -0.2, "left {l} right {r} straight {s}");
+    assert!(s.abs() < 0.25 * l.min(-r), "straight {s} vs {l} {r}");
+}
