@@ -30,3 +30,36 @@ pub fn summary(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     serde_json::from_str(&text).unwrap()
 }
+
+/// A gait run of `configs/gait.toml` in `dir` cut as short as the command allows (one
+/// iteration of two policies, one held-out episode of `episode_s`, no robustness sweep), with
+/// `overrides` (`KEY=VALUE`, replacing the short run's setting of the same key) on top.
+pub fn short_gait_run(dir: &Path, episode_s: f64, overrides: &[&str]) -> Output {
+    let episode = format!("env.episode_s={episode_s:?}");
+    let mut settings: Vec<&str> = vec![
+        "search.iterations=1",
+        "search.episodes=1",
+        "search.perturbations=2",
+        &episode,
+        "eval.episodes=1",
+        "eval.robustness_episodes=0",
+    ];
+    let key = |s: &str| s.split('=').next().unwrap_or_default().to_owned();
+    for o in overrides {
+        settings.retain(|s| key(s) != key(o));
+        settings.push(o);
+    }
+    let out = dir.to_str().expect("a UTF-8 temporary path");
+    let mut args = vec![
+        "gait",
+        "--config",
+        "configs/gait.toml",
+        "--out",
+        out,
+        "--quiet",
+    ];
+    for s in &settings {
+        args.extend(["--set", s]);
+    }
+    kestrel(&args)
+}

@@ -2,7 +2,7 @@
 //! walks the robot: played back open loop in the simulator, the exported trajectory gets
 //! the run's speed back.
 
-use crate::common::{kestrel, stderr, summary};
+use crate::common::{kestrel, short_gait_run, stderr, summary};
 use kestrel_config::Validate;
 
 use std::path::Path;
@@ -14,26 +14,7 @@ use kestrel_tasks::{GaitConfig, GaitTask, Task};
 
 /// A short gait run (one iteration of two policies, one 3 s held-out episode) in `dir`.
 fn gait_run(dir: &Path) {
-    let o = kestrel(&[
-        "gait",
-        "--config",
-        "configs/gait.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--set",
-        "search.iterations=1",
-        "--set",
-        "search.episodes=1",
-        "--set",
-        "search.perturbations=2",
-        "--set",
-        "env.episode_s=3.0",
-        "--set",
-        "eval.episodes=1",
-        "--set",
-        "eval.robustness_episodes=0",
-        "--quiet",
-    ]);
+    let o = short_gait_run(dir, 3.0, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 

@@ -4,7 +4,7 @@
 //! The rendering check needs Debian's chromium (installed by .ci/run). Where it is missing
 //! the test says so and passes, unless KESTREL_REQUIRE_CHROMIUM=1 (set by CI) makes it fail.
 
-use crate::common::{kestrel, stderr};
+use crate::common::{kestrel, short_gait_run, stderr};
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -145,26 +145,7 @@ fn replay_page_is_self_contained_and_renders_the_helicopter() {
 fn gait_run_plots_its_episode_and_replays_the_quadruped() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("replay-gait");
-    let o = kestrel(&[
-        "gait",
-        "--config",
-        "configs/gait.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--set",
-        "search.iterations=1",
-        "--set",
-        "search.episodes=1",
-        "--set",
-        "search.perturbations=2",
-        "--set",
-        "env.episode_s=1.0",
-        "--set",
-        "eval.episodes=1",
-        "--set",
-        "eval.robustness_episodes=0",
-        "--quiet",
-    ]);
+    let o = short_gait_run(&dir, 1.0, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
 
     let svg = std::fs::read_to_string(dir.join("gait.svg")).unwrap();

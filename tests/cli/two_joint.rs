@@ -2,7 +2,7 @@
 //! real binary: inspected with each leg's two joints, searched with the lateral gait
 //! parameters held fixed (and said so), walked without falling, exported joint by joint.
 
-use crate::common::{kestrel, stderr, summary};
+use crate::common::{kestrel, short_gait_run, stderr, summary};
 
 use std::path::Path;
 
@@ -45,28 +45,18 @@ fn inspect_lists_each_leg_s_two_joints_and_the_fixed_lateral_parameters() {
 }
 
 fn short_run(dir: &Path) -> std::process::Output {
-    kestrel(&[
-        "gait",
-        "--config",
-        "configs/gait.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--set",
-        &format!("robot.urdf=\"{TWO_JOINT}\""),
-        "--set",
-        "search.iterations=2",
-        "--set",
-        "search.episodes=1",
-        "--set",
-        "search.perturbations=4",
-        "--set",
-        "env.episode_s=3.0",
-        "--set",
-        "eval.episodes=2",
-        "--set",
-        "eval.robustness_episodes=1",
-        "--quiet",
-    ])
+    let robot = format!("robot.urdf=\"{TWO_JOINT}\"");
+    short_gait_run(
+        dir,
+        3.0,
+        &[
+            &robot,
+            "search.iterations=2",
+            "search.perturbations=4",
+            "eval.episodes=2",
+            "eval.robustness_episodes=1",
+        ],
+    )
 }
 
 #[test]

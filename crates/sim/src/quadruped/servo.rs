@@ -84,8 +84,14 @@ pub(crate) fn servos(
         for k in 0..3 {
             let Some(j) = leg.joints[k] else { continue };
             let j = &model.joints[j];
-            let effort = effort_of(j, config, &stand_in, model, warnings)?;
-            let velocity = velocity_of(j, config, &stand_in, model, warnings)?;
+            let effort = servo_value(j, &stand_in.effort_rule(j, config), config, model, warnings)?;
+            let velocity = servo_value(
+                j,
+                &stand_in.velocity_rule(j, config),
+                config,
+                model,
+                warnings,
+            )?;
             let damping = damping_of(j, config, effort, velocity, warnings);
             let (kp, kd) = gains(config, j, effort, inertias[3 * l + k]);
             out[3 * l + k] = Servo {
@@ -175,50 +181,39 @@ struct Quantity {
     refuse_kept: bool,
 }
 
-/// A leg joint's torque limit: the override, the file's, or the stand-in for a placeholder.
-fn effort_of(
-    j: &crate::urdf::Joint,
-    config: &QuadrupedConfig,
-    stand_in: &StandIn,
-    model: &RobotModel,
-    warnings: &mut Vec<String>,
-) -> Result<Real, UrdfError> {
-    let e = j.effort;
-    let quantity = Quantity {
-        name: "effort",
-        unit: "N m",
-        set: config.servo.effort_nm,
-        file: e,
-        plausible: !(e.is_nan() || e <= 0.0 || e > stand_in.max_effort),
-        stand_in: stand_in.effort,
-        key: "servo.effort_nm",
-        unusable: "is not a servo's torque limit",
-        refuse_kept: true,
-    };
-    servo_value(j, &quantity, config, model, warnings)
-}
+impl StandIn {
+    /// How a leg joint's torque limit is judged: the override, the file's, or the stand-in
+    /// for a placeholder.
+    fn effort_rule(&self, j: &crate::urdf::Joint, config: &QuadrupedConfig) -> Quantity {
+        let e = j.effort;
+        Quantity {
+            name: "effort",
+            unit: "N m",
+            set: config.servo.effort_nm,
+            file: e,
+            plausible: !(e.is_nan() || e <= 0.0 || e > self.max_effort),
+            stand_in: self.effort,
+            key: "servo.effort_nm",
+            unusable: "is not a servo's torque limit",
+            refuse_kept: true,
+        }
+    }
 
-/// A leg joint's no-load speed: the override, the file's, or the stand-in for a placeholder.
-fn velocity_of(
-    j: &crate::urdf::Joint,
-    config: &QuadrupedConfig,
-    stand_in: &StandIn,
-    model: &RobotModel,
-    warnings: &mut Vec<String>,
-) -> Result<Real, UrdfError> {
-    let v = j.velocity;
-    let quantity = Quantity {
-        name: "velocity",
-        unit: "rad/s",
-        set: config.servo.velocity_rad_s,
-        file: v,
-        plausible: !(v.is_nan() || v < 1.0 || (v.is_finite() && v > stand_in.max_velocity)),
-        stand_in: stand_in.velocity,
-        key: "servo.velocity_rad_s",
-        unusable: "cannot be a walking servo's speed",
-        refuse_kept: config.servo.enabled,
-    };
-    servo_value(j, &quantity, config, model, warnings)
+    /// How a leg joint's no-load speed is judged, as [`Self::effort_rule`].
+    fn velocity_rule(&self, j: &crate::urdf::Joint, config: &QuadrupedConfig) -> Quantity {
+        let v = j.velocity;
+        Quantity {
+            name: "velocity",
+            unit: "rad/s",
+            set: config.servo.velocity_rad_s,
+            file: v,
+            plausible: !(v.is_nan() || v < 1.0 || (v.is_finite() && v > self.max_velocity)),
+            stand_in: self.velocity,
+            key: "servo.velocity_rad_s",
+            unusable: "cannot be a walking servo's speed",
+            refuse_kept: config.servo.enabled,
+        }
+    }
 }
 
 /// The override, the file's plausible value, or for a placeholder the stand-in (with a
