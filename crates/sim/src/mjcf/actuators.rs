@@ -87,20 +87,28 @@ fn actuator(
             None
         }
     };
-    let limited = match a.force_limited {
-        Tristate::True => true,
-        Tristate::False => false,
-        Tristate::Auto => model.compiler.autolimits && a.force_range.is_some(),
+    let limited = |limited: Tristate, range: Option<[f64; 2]>| match limited {
+        Tristate::True => range,
+        Tristate::False => None,
+        Tristate::Auto => range.filter(|_| model.compiler.autolimits),
     };
-    let effort = a
-        .force_range
-        .filter(|_| limited)
-        .map(|[lo, hi]| (gear.abs() * lo.abs().max(hi.abs())) as Real);
+    let largest = |[lo, hi]: [f64; 2]| lo.abs().max(hi.abs());
+    let effort = limited(a.force_limited, a.force_range).map(largest);
+    // A motor's force is gain x ctrl (gain 1 unless written), so a limited control range
+    // limits its torque: the Menagerie's Go2 writes its motors' torque limits as ctrlrange.
+    let effort = effort.or_else(|| {
+        let motor_gain = a.gainprm.first().copied().unwrap_or(1.0);
+        (a.kind == ActuatorKind::Motor)
+            .then(|| limited(a.ctrl_limited, a.ctrl_range))
+            .flatten()
+            .map(|range| motor_gain.abs() * largest(range))
+    });
     let target = &mut robot.joints[i];
     match effort {
-        Some(effort) => target.effort = effort,
+        Some(effort) => target.effort = (gear.abs() * effort) as Real,
         None => robot.warnings.push(format!(
-            "{el}: no forcerange; joint \"{joint}\"'s torque limit is kestrel's stand-in"
+            "{el}: no forcerange (nor a motor's ctrlrange); joint \"{joint}\"'s torque limit \
+             is kestrel's stand-in"
         )),
     }
     if let Some([kp, kv]) = gains {

@@ -119,6 +119,45 @@ fn the_files_actuators_armature_and_friction_are_the_servos() {
 }
 
 #[test]
+fn a_motors_control_range_is_its_torque_limit() {
+    // The Menagerie Go2's idiom: torque motors whose class writes ctrlrange, no forcerange,
+    // and no gains (kestrel derives them); here with a gear of 2 on the knees.
+    let text = std::fs::read_to_string(fixture())
+        .unwrap()
+        .replace(
+            r#"<position kp="60" kv="1.5" forcerange="-12 12"/>"#,
+            r#"<motor ctrlrange="-12 12"/>"#,
+        )
+        .replace(
+            r#"<position forcerange="-18 18"/>"#,
+            r#"<motor ctrlrange="-18 18"/>"#,
+        )
+        .replace(
+            "<position class=\"knee\"",
+            "<motor gear=\"2\" class=\"knee\"",
+        )
+        .replace("<position ", "<motor ");
+    assert!(
+        !text.contains("<position") && text.contains("<motor gear"),
+        "{text}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("motors.xml");
+    std::fs::write(&path, &text).unwrap();
+    let config = QuadrupedConfig::default().validated().unwrap();
+    let robot = QuadrupedRobot::load_file(&RobotFile::detect(&path), &config, &[]).unwrap();
+    for (i, s) in robot.servos.iter().enumerate() {
+        let knee = i % 3 == 2;
+        // The knee class's own ctrlrange (18) times its gear; the others' 12.
+        assert_eq!(s.effort, if knee { 36.0 } else { 12.0 }, "servo {i}");
+        // No position gains in a motor: derived from the effort and the leg's inertia.
+        assert!(s.kp > 0.0 && s.kp != 60.0, "servo {i}: {s:?}");
+    }
+    let warnings = robot.warnings.join("\n");
+    assert!(!warnings.contains("no forcerange"), "{warnings}");
+}
+
+#[test]
 fn the_home_keyframe_is_the_standing_posture_and_the_robot_stands_in_it() {
     let config = QuadrupedConfig {
         episode_s: 1.5,
