@@ -9,6 +9,7 @@ mod arrays;
 mod convert;
 mod envs;
 mod errors;
+mod joints;
 mod policies;
 mod pools;
 mod remote;

@@ -19,7 +19,10 @@ from gymnasium import spaces
 class ActionScale:
     """The affine map from a normalised action space onto a physical one."""
 
-    def __init__(self, physical: spaces.Box) -> None:
+    def __init__(self, physical: spaces.Box, batched: bool = False) -> None:
+        #: Whether actions come a batch at a time (a vector env's ``[N, n]``), else one
+        #: ``[n]`` at a time.
+        self.batched = batched
         low = physical.low.astype(np.float64)
         high = physical.high.astype(np.float64)
         dtype = physical.dtype
@@ -28,7 +31,13 @@ class ActionScale:
         self.space = spaces.Box(-1.0, 1.0, shape=physical.shape, dtype=dtype)
 
     def physical(self, action: Any) -> np.ndarray:
-        """The physical action(s) a normalised action (or a batch of them, one per row)
-        stands for."""
+        """The physical action a normalised action (or a batch of them, one per row, when
+        ``batched``) stands for; ``ValueError`` for one of another shape (it would broadcast
+        against the limits, or fail with numpy's words instead of the env's)."""
         u = np.asarray(action, dtype=self.space.dtype)
+        (n,) = self.space.shape
+        if self.batched and (u.ndim != 2 or u.shape[1] != n):
+            raise ValueError(f"actions must have shape [N, {n}] (got {list(u.shape)})")
+        if not self.batched and u.shape != (n,):
+            raise ValueError(f"action must have shape [{n}] (got {list(u.shape)})")
         return self.mid + self.half * u

@@ -6,11 +6,14 @@
   clipped as published. Action: aileron, elevator, rudder, collective in [-1, 1]. Reward: the
   published per-step reward (minus the squared errors). Terminated on a crash (its step
   scored with the crash penalty for every step left), truncated at the episode length.
-- :class:`QuadrupedWalkEnv` (``kestrel/QuadrupedWalk-v0``): a URDF quadruped (the bundled
-  Aibo by default) as a rapier multibody with PD servos. Observation: 12 joint angles, 12
-  joint speeds, torso orientation quaternion (x, y, z, w), torso angular and linear
-  velocity, float32. Action: 12 joint position targets within the joint limits (leg-major,
-  front-left, front-right, hind-left, hind-right; body outwards), driven through the servo
+- :class:`QuadrupedWalkEnv` (``kestrel/QuadrupedWalk-v0``): a URDF or MJCF quadruped (the
+  bundled Aibo by default) as a rapier multibody with PD servos. Its joints are its ``n``
+  actuated leg joints: 12 for legs of three joints (abduction, hip pitch, knee), 8 for legs
+  of two (hip pitch and knee, no abduction). Observation (``2 n + 10``): ``n`` joint angles,
+  ``n`` joint speeds, torso orientation quaternion (x, y, z, w), torso angular and linear
+  velocity, float32. Action (``n``): joint position targets within the joint limits
+  (leg-major, front-left, front-right, hind-left, hind-right; body outwards; named in
+  ``action_names`` as the robot file names the joints), driven through the servo
   model (its velocity reference is the targets' rate from one step to the next, capped at
   the no-load speed: an agent that moves its targets smoothly is tracked closely, and
   independent noise on every step's targets becomes velocity commands; ``env={"servo":
@@ -236,7 +239,8 @@ class QuadrupedWalkEnv(_KestrelEnv):
     Args:
         config: a gait config (``configs/gait.toml``) whose ``[env]`` and ``[robot]`` to
             start from; default: the defaults and the bundled Aibo.
-        urdf: the quadruped's URDF (four legs of three joints).
+        urdf: the quadruped's URDF or MJCF file (four legs of three joints, or of two: the
+            spaces are then its 8 actuated joints').
         terrain: ``"flat"``, ``"rough"``, or a dict of ``[env.terrain]`` keys
             (``{"kind": "rough", "amplitude_m": 0.02}``).
         friction: the ground's friction, or a ``(low, high)`` range drawn per scenario.
@@ -306,7 +310,7 @@ class _KestrelVecEnv(VectorEnv):
         described = native.describe()
         self.metadata = {**self.metadata, "render_fps": _fps(described)}
         self.single_observation_space, physical = _spaces(described, self._dtype)
-        self._scale = ActionScale(physical) if normalize_actions else None
+        self._scale = ActionScale(physical, batched=True) if normalize_actions else None
         self.single_action_space = self._scale.space if self._scale else physical
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)

@@ -351,9 +351,11 @@ def play_mujoco(
     initial: np.ndarray | None = None,
     contact_timeconst_s: float | None = None,
 ) -> tuple[Episode, np.ndarray]:
-    """MuJoCo's episode of ``targets`` (``[steps, 12]``, one row per control step), standing
-    first in ``initial`` (default: row 0), stopped at a fall; and the hip centre after the
-    reset and after every step (``[n, 3]``). ``contact_timeconst_s``: see :func:`build_model`.
+    """MuJoCo's episode of ``targets`` (``[steps, joints]``, one row per control step, a
+    column per actuated joint in ``setup["servos"]`` order, as ``GaitTask.gait_targets`` gives
+    them), standing first in ``initial`` (default: row 0), stopped at a fall; and the hip
+    centre after the reset and after every step (``[n, 3]``). ``contact_timeconst_s``: see
+    :func:`build_model`.
     """
     robot = MujocoQuadruped(setup, build_model(setup, friction, contact_timeconst_s))
     targets = np.asarray(targets, dtype=np.float64)

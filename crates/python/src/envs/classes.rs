@@ -58,14 +58,27 @@ fn image(
     })
 }
 
+/// The lengths of an environment's observations and actions, fixed when it is built (all of
+/// a vector env's environments share its settings, and so its lengths).
+#[derive(Clone, Copy)]
+struct Lengths {
+    observation: usize,
+    action: usize,
+}
+
+impl Lengths {
+    fn of<E: Sim>(env: &E) -> Self {
+        Self {
+            observation: env.observation_len(),
+            action: env.action_len(),
+        }
+    }
+}
+
 /// The bounds and names both classes of a simulator report.
-fn describe<'py, E: Sim>(
-    py: Python<'py>,
-    env: &E,
-    settings: &E::Settings,
-) -> PyResult<Bound<'py, PyDict>> {
+fn describe<'py, E: Sim>(py: Python<'py>, env: &E) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let [low, high] = E::observation_bounds(settings);
+    let [low, high] = env.observation_bounds();
     d.set_item("observation_low", PyArray1::from_vec(py, low))?;
     d.set_item("observation_high", PyArray1::from_vec(py, high))?;
     let [low, high] = env.action_bounds();
@@ -84,6 +97,7 @@ macro_rules! env_classes {
         #[pyclass(frozen, module = "kestrel_rl._native", name = $name)]
         pub struct $single {
             settings: <$sim as Sim>::Settings,
+            lengths: Lengths,
             stepper: Mutex<Stepper<$sim>>,
             /// Taken after `stepper`, never before it.
             camera: Mutex<Camera>,
@@ -101,14 +115,15 @@ macro_rules! env_classes {
                 urdf: Option<PathBuf>,
             ) -> PyResult<Self> {
                 let settings = <$sim>::settings(config, env, urdf)?;
-                let stepper = Mutex::new(Stepper::new(<$sim>::build(&settings)?));
-                Ok(Self { settings, stepper, camera: Mutex::default() })
+                let env = <$sim>::build(&settings)?;
+                let lengths = Lengths::of(&env);
+                let stepper = Mutex::new(Stepper::new(env));
+                Ok(Self { settings, lengths, stepper, camera: Mutex::default() })
             }
 
             /// Observation and action bounds, names and the episode length.
             fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-                let stepper = lock(&self.stepper);
-                describe::<$sim>(py, &stepper.env, &self.settings)
+                describe(py, &lock(&self.stepper).env)
             }
 
             /// Starts an episode from scenario `seed`; returns the first observation.
@@ -141,7 +156,7 @@ macro_rules! env_classes {
                 py: Python<'py>,
                 action: PyArrayLike1<'py, <$sim as Sim>::Act, AllowTypeChange>,
             ) -> PyResult<Bound<'py, PyAny>> {
-                let action = arrays::vector("action", &action, Some(<$sim as Sim>::ACT_LEN))?;
+                let action = arrays::vector("action", &action, Some(self.lengths.action))?;
                 let stepped = py.detach(|| lock(&self.stepper).step(&action))?;
                 stepped.to_python(py)
             }
@@ -155,7 +170,7 @@ macro_rules! env_classes {
                 seed: u64,
                 actions: PyArrayLike2<'py, <$sim as Sim>::Act, AllowTypeChange>,
             ) -> PyResult<Bound<'py, PyTuple>> {
-                let (actions, rows) = arrays::matrix("actions", &actions, <$sim as Sim>::ACT_LEN)?;
+                let (actions, rows) = arrays::matrix("actions", &actions, self.lengths.action)?;
                 if rows == 0 {
                     return Err(crate::errors::value_error("actions must have at least one row"));
                 }
@@ -164,7 +179,7 @@ macro_rules! env_classes {
                 PyTuple::new(
                     py,
                     [
-                        matrix(py, r.observations, <$sim as Sim>::OBS_LEN)?,
+                        matrix(py, r.observations, self.lengths.observation)?,
                         PyArray1::from_vec(py, r.rewards).into_any(),
                         PyArray1::from_vec(py, r.terminated).into_any(),
                         PyArray1::from_vec(py, r.truncated).into_any(),
@@ -180,7 +195,7 @@ macro_rules! env_classes {
                 steps: usize,
                 action: PyArrayLike1<'_, <$sim as Sim>::Act, AllowTypeChange>,
             ) -> PyResult<f64> {
-                let action = arrays::vector("action", &action, Some(<$sim as Sim>::ACT_LEN))?;
+                let action = arrays::vector("action", &action, Some(self.lengths.action))?;
                 let mut env = <$sim>::build(&self.settings)?;
                 Ok(py.detach(|| reference::seconds_for(&mut env, steps, &action)))
             }
@@ -190,6 +205,7 @@ macro_rules! env_classes {
         #[pyclass(frozen, module = "kestrel_rl._native", name = $vec_name)]
         pub struct $vector {
             settings: <$sim as Sim>::Settings,
+            lengths: Lengths,
             threads: Option<usize>,
             envs: Mutex<VecStepper<$sim>>,
             /// One per environment; taken after `envs`, never before it.
@@ -214,16 +230,17 @@ macro_rules! env_classes {
                 }
                 pools::pool(threads)?; // a bad thread count fails here, not at the first step
                 let settings = <$sim>::settings(config, env, urdf)?;
-                let envs: PyResult<Vec<_>> =
-                    (0..num_envs).map(|_| <$sim>::build(&settings)).collect();
+                let envs: Vec<_> =
+                    (0..num_envs).map(|_| <$sim>::build(&settings)).collect::<PyResult<_>>()?;
+                let lengths = Lengths::of(&envs[0]);
                 let cameras = Mutex::new((0..num_envs).map(|_| Camera::default()).collect());
-                Ok(Self { settings, threads, envs: Mutex::new(VecStepper::new(envs?)), cameras })
+                let envs = Mutex::new(VecStepper::new(envs));
+                Ok(Self { settings, lengths, threads, envs, cameras })
             }
 
             /// Observation and action bounds of one environment, names and episode length.
             fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-                let envs = lock(&self.envs);
-                describe::<$sim>(py, envs.first(), &self.settings)
+                describe(py, lock(&self.envs).first())
             }
 
             /// Resets environment i from `seeds[i]`: observations `[N, n]`.
@@ -240,7 +257,7 @@ macro_rules! env_classes {
                     lock(&self.cameras).iter_mut().for_each(Camera::reframe);
                     observations
                 });
-                matrix(py, observations, <$sim as Sim>::OBS_LEN)
+                matrix(py, observations, self.lengths.observation)
             }
 
             /// Every environment's robot now, drawn on the CPU in parallel: RGB `uint8
@@ -277,14 +294,14 @@ macro_rules! env_classes {
                 actions: PyArrayLike2<'py, <$sim as Sim>::Act, AllowTypeChange>,
             ) -> PyResult<Bound<'py, PyTuple>> {
                 let n = lock(&self.envs).len();
-                let (actions, rows) = arrays::matrix("actions", &actions, <$sim as Sim>::ACT_LEN)?;
+                let (actions, rows) = arrays::matrix("actions", &actions, self.lengths.action)?;
                 arrays::same_length("actions", rows, "the vector env", n)?;
                 let pool = pools::pool(self.threads)?;
                 let b = py.detach(|| pool.install(|| lock(&self.envs).step(&actions)));
                 PyTuple::new(
                     py,
                     [
-                        matrix(py, b.observations, <$sim as Sim>::OBS_LEN)?,
+                        matrix(py, b.observations, self.lengths.observation)?,
                         PyArray1::from_vec(py, b.rewards).into_any(),
                         PyArray1::from_vec(py, b.terminated).into_any(),
                         PyArray1::from_vec(py, b.truncated).into_any(),

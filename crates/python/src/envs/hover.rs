@@ -30,13 +30,15 @@ pub struct HoverSettings {
 /// The published observation's clip bounds, in observation order: body velocity (m/s),
 /// body-frame position error (m), body rate (rad/s), attitude quaternion x, y, z.
 const OBSERVATION_BOUNDS: [f64; 4] = [5.0, 20.0, 4.0 * PI, 1.0];
+/// The 12 published state errors.
+const OBSERVATION_LEN: usize = 12;
+/// Aileron, elevator, rudder, collective.
+const ACTION_LEN: usize = 4;
 
 impl Sim for HoverEnv {
     type Settings = HoverSettings;
     type Obs = f64;
     type Act = f64;
-    const OBS_LEN: usize = 12;
-    const ACT_LEN: usize = 4;
 
     fn settings(
         config: Option<PathBuf>,
@@ -73,30 +75,36 @@ impl Sim for HoverEnv {
             .map_err(|e| value_error(e.within("env")))
     }
 
-    fn write_observation(o: &Self::Observation, out: &mut [f64]) {
-        let parts = [
+    fn observation_len(&self) -> usize {
+        OBSERVATION_LEN
+    }
+
+    fn action_len(&self) -> usize {
+        ACTION_LEN
+    }
+
+    fn observation(&self, o: &Self::Observation) -> Vec<f64> {
+        [
             o.body_velocity,
             o.body_position_error,
             o.body_rate,
             o.quaternion_xyz,
-        ];
-        for (chunk, part) in out.chunks_exact_mut(3).zip(parts) {
-            chunk.copy_from_slice(&part);
-        }
+        ]
+        .concat()
     }
 
-    fn action(values: &[f64]) -> [f64; 4] {
+    fn action(&self, values: &[f64]) -> [f64; 4] {
         [values[0], values[1], values[2], values[3]]
     }
 
-    fn observation_bounds(_: &HoverSettings) -> [Vec<f64>; 2] {
+    fn observation_bounds(&self) -> [Vec<f64>; 2] {
         let high: Vec<f64> = OBSERVATION_BOUNDS.iter().flat_map(|&b| [b; 3]).collect();
         [high.iter().map(|h| -h).collect(), high]
     }
 
     fn action_bounds(&self) -> [Vec<f64>; 2] {
         // The env clips every control to [-1, 1].
-        [vec![-1.0; 4], vec![1.0; 4]]
+        [vec![-1.0; ACTION_LEN], vec![1.0; ACTION_LEN]]
     }
 
     fn control_hz(&self) -> f64 {

@@ -3,8 +3,9 @@
 //! while the physics runs.
 //!
 //! [`Sim`] is what the Python side needs of a kestrel [`Env`]: its observation and action as
-//! flat numpy vectors, the bounds of both, and how to build it from a settings dict; the
-//! classes are generated for each simulator by [`env_classes!`].
+//! flat numpy vectors, their lengths and bounds, and how to build it from a settings dict;
+//! the classes are generated for each simulator by [`env_classes!`]. The lengths belong to an
+//! environment, not its type: a quadruped's are its robot's actuated joints'.
 
 mod classes;
 mod hover;
@@ -26,17 +27,13 @@ use kestrel_sim::Env;
 use kestrel_tasks::scene::Scene;
 
 /// A kestrel environment as Python sees it.
-pub trait Sim: Env<Outcome: Send> + Send + Sized + 'static {
+pub trait Sim: Env<Action: Clone, Outcome: Send> + Send + Sized + 'static {
     /// What the environment is built from: a robot and its config section.
     type Settings: Clone + Send + Sync;
     /// The dtype of observations (the simulator's own precision).
-    type Obs: Element + Copy + Default + Send + Sync;
+    type Obs: Element + Copy + Send + Sync;
     /// The dtype of actions.
     type Act: Element + Copy + Send + Sync;
-    /// Observation length.
-    const OBS_LEN: usize;
-    /// Action length.
-    const ACT_LEN: usize;
 
     /// The settings: a config file's env section and robot (`config`), with `env` (a dict
     /// of `[env]` keys) written over it and `urdf` replacing the robot.
@@ -49,14 +46,20 @@ pub trait Sim: Env<Outcome: Send> + Send + Sized + 'static {
     /// A fresh environment.
     fn build(settings: &Self::Settings) -> PyResult<Self>;
 
-    /// The observation as a flat vector.
-    fn write_observation(observation: &Self::Observation, out: &mut [Self::Obs]);
+    /// Length of [`Self::observation`]'s vectors.
+    fn observation_len(&self) -> usize;
 
-    /// The action from a flat vector.
-    fn action(values: &[Self::Act]) -> Self::Action;
+    /// Length of the vectors [`Self::action`] takes.
+    fn action_len(&self) -> usize;
+
+    /// The observation as a flat vector ([`Self::observation_len`] long).
+    fn observation(&self, observation: &Self::Observation) -> Vec<Self::Obs>;
+
+    /// The action from a flat vector, [`Self::action_len`] long (checked by the caller).
+    fn action(&self, values: &[Self::Act]) -> Self::Action;
 
     /// Lower and upper bounds of every observation entry.
-    fn observation_bounds(settings: &Self::Settings) -> [Vec<Self::Obs>; 2];
+    fn observation_bounds(&self) -> [Vec<Self::Obs>; 2];
 
     /// Lower and upper bounds of every action entry.
     fn action_bounds(&self) -> [Vec<Self::Act>; 2];

@@ -1,6 +1,7 @@
 //! The quadruped environment for Python: joint angles and speeds, torso orientation,
-//! angular and linear velocity in (float32, the simulator's precision); 12 joint position
-//! targets out, clamped to the joint limits by the servo model.
+//! angular and linear velocity in (float32, the simulator's precision); joint position
+//! targets out, clamped to the joint limits by the servo model. Joints are the robot's
+//! actuated ones ([`ActuatedJoints`]): 12 for legs of three joints, 8 for legs of two.
 
 use std::path::PathBuf;
 
@@ -20,6 +21,7 @@ use kestrel_tasks::scene::Scene;
 use super::Sim;
 use crate::convert;
 use crate::errors::value_error;
+use crate::joints::ActuatedJoints;
 
 /// What a quadruped environment is built from: the robot loaded once.
 #[derive(Clone)]
@@ -28,10 +30,11 @@ pub struct QuadrupedSettings {
     pub config: Valid<QuadrupedConfig>,
 }
 
-/// Observation layout: joint positions, joint velocities, torso orientation (x, y, z, w),
-/// torso angular velocity, torso linear velocity.
-const JOINTS: usize = 12;
-const ORIENTATION: std::ops::Range<usize> = 24..28;
+/// Observation layout: joint positions, joint velocities (one per actuated joint each), then
+/// the torso's orientation (x, y, z, w), angular velocity and linear velocity.
+const TORSO_LEN: usize = 10;
+/// Where the orientation starts among the torso's entries.
+const ORIENTATION: std::ops::Range<usize> = 0..4;
 
 fn robot_error(e: QuadrupedError) -> PyErr {
     value_error(format!("{e} (key `robot.urdf` or `robot.mjcf`)"))
@@ -41,8 +44,6 @@ impl Sim for QuadrupedEnv {
     type Settings = QuadrupedSettings;
     type Obs = f32;
     type Act = f32;
-    const OBS_LEN: usize = 34;
-    const ACT_LEN: usize = 12;
 
     fn settings(
         config: Option<PathBuf>,
@@ -83,32 +84,41 @@ impl Sim for QuadrupedEnv {
         QuadrupedEnv::new(settings.robot.clone(), settings.config.clone()).map_err(robot_error)
     }
 
-    fn write_observation(o: &Self::Observation, out: &mut [f32]) {
-        out[..JOINTS].copy_from_slice(&o.joint_positions);
-        out[JOINTS..2 * JOINTS].copy_from_slice(&o.joint_velocities);
-        out[ORIENTATION].copy_from_slice(&o.torso_orientation);
-        out[28..31].copy_from_slice(&o.torso_angvel);
-        out[31..34].copy_from_slice(&o.torso_linvel);
+    fn observation_len(&self) -> usize {
+        2 * self.action_len() + TORSO_LEN
     }
 
-    fn action(values: &[f32]) -> [f32; 12] {
-        std::array::from_fn(|i| values[i])
+    fn action_len(&self) -> usize {
+        ActuatedJoints::of(self.robot()).len()
     }
 
-    fn observation_bounds(_: &QuadrupedSettings) -> [Vec<f32>; 2] {
+    fn observation(&self, o: &Self::Observation) -> Vec<f32> {
+        let joints = ActuatedJoints::of(self.robot());
+        let mut out = Vec::with_capacity(self.observation_len());
+        out.extend(joints.pick(&o.joint_positions));
+        out.extend(joints.pick(&o.joint_velocities));
+        out.extend(o.torso_orientation);
+        out.extend(o.torso_angvel);
+        out.extend(o.torso_linvel);
+        out
+    }
+
+    fn action(&self, values: &[f32]) -> [f32; 12] {
+        ActuatedJoints::of(self.robot()).spread(values)
+    }
+
+    fn observation_bounds(&self) -> [Vec<f32>; 2] {
         // Unbounded but finite (a diverged state is reported as zeros, never NaN), except
         // the unit quaternion.
-        let mut high = vec![f32::MAX; Self::OBS_LEN];
-        high[ORIENTATION].fill(1.0);
+        let joints = 2 * self.action_len();
+        let mut high = vec![f32::MAX; self.observation_len()];
+        high[joints..][ORIENTATION].fill(1.0);
         [high.iter().map(|h| -h).collect(), high]
     }
 
     fn action_bounds(&self) -> [Vec<f32>; 2] {
-        let servos = &self.robot().servos;
-        [
-            servos.iter().map(|s| s.limits[0]).collect(),
-            servos.iter().map(|s| s.limits[1]).collect(),
-        ]
+        let (joints, servos) = (ActuatedJoints::of(self.robot()), &self.robot().servos);
+        [0, 1].map(|bound| joints.pick(&servos.map(|s| s.limits[bound])).collect())
     }
 
     fn control_hz(&self) -> f64 {
@@ -154,18 +164,14 @@ impl Sim for QuadrupedEnv {
     }
 }
 
-/// The names of the 12 leg joint slots, in action order. The action stays 12 wide for legs
-/// without abduction: an absent slot (`LEG_abduction_absent`, bounds [0, 0]) drives nothing.
+/// The names of the actuated leg joints, in action order (a leg's absent abduction slot has
+/// no joint, and no entry).
 fn joint_names(robot: &QuadrupedRobot) -> Vec<String> {
     robot
         .legs
         .legs
         .iter()
-        .flat_map(|leg| {
-            leg.joints.map(|j| match j {
-                Some(j) => robot.model.joints[j].name.clone(),
-                None => format!("{}_abduction_absent", leg.position.name()),
-            })
-        })
+        .flat_map(|leg| leg.actuated_joints())
+        .map(|j| robot.model.joints[j].name.clone())
         .collect()
 }

@@ -6,20 +6,18 @@ use std::time::Instant;
 use kestrel_sim::{Observer, Policy, Step, run_episode};
 
 use super::Sim;
-use super::stepper::flat;
 
 /// Plays given actions, in turn, cycling.
-struct Replay<'a, E: Sim> {
-    actions: &'a [E::Act],
+struct Replay<E: Sim> {
+    actions: Vec<E::Action>,
     t: usize,
 }
 
-impl<E: Sim> Policy<E::Observation, E::Action> for Replay<'_, E> {
+impl<E: Sim> Policy<E::Observation, E::Action> for Replay<E> {
     fn act(&mut self, _: &E::Observation) -> E::Action {
-        let n = self.actions.len() / E::ACT_LEN;
-        let row = self.t % n;
+        let row = self.t % self.actions.len();
         self.t += 1;
-        E::action(&self.actions[row * E::ACT_LEN..(row + 1) * E::ACT_LEN])
+        self.actions[row].clone()
     }
 }
 
@@ -33,12 +31,12 @@ pub struct Recorded<E: Sim> {
 }
 
 impl<E: Sim> Observer<E> for Recorded<E> {
-    fn on_reset(&mut self, _: &E, observation: &E::Observation) {
-        self.observations.extend(flat::<E>(observation));
+    fn on_reset(&mut self, env: &E, observation: &E::Observation) {
+        self.observations.extend(env.observation(observation));
     }
 
-    fn on_step(&mut self, _: &E, _: &E::Action, step: &Step<E::Observation>) {
-        self.observations.extend(flat::<E>(&step.observation));
+    fn on_step(&mut self, env: &E, _: &E::Action, step: &Step<E::Observation>) {
+        self.observations.extend(env.observation(&step.observation));
         self.rewards.push(step.reward);
         self.terminated.push(step.terminated);
         self.truncated.push(step.truncated);
@@ -46,7 +44,8 @@ impl<E: Sim> Observer<E> for Recorded<E> {
 }
 
 /// A whole episode of `env` from `seed` through `kestrel_sim::run_episode`, playing
-/// `actions` (row-major, `ACT_LEN` per row, at least one row) in turn.
+/// `actions` (row-major, [`Sim::action_len`] per row, checked by the caller, at least one
+/// row) in turn.
 pub fn episode<E: Sim>(env: &mut E, seed: u64, actions: &[E::Act]) -> Recorded<E> {
     let mut recorded = Recorded {
         observations: Vec::new(),
@@ -54,6 +53,10 @@ pub fn episode<E: Sim>(env: &mut E, seed: u64, actions: &[E::Act]) -> Recorded<E
         terminated: Vec::new(),
         truncated: Vec::new(),
     };
+    let actions = actions
+        .chunks_exact(env.action_len())
+        .map(|row| env.action(row))
+        .collect();
     let mut policy = Replay::<E> { actions, t: 0 };
     run_episode(env, seed, &mut policy, &mut recorded);
     recorded
@@ -62,7 +65,7 @@ pub fn episode<E: Sim>(env: &mut E, seed: u64, actions: &[E::Act]) -> Recorded<E
 /// Seconds `env` takes for `steps` control steps of `action`, reset with seeds 0, 1, 2, ...
 /// whenever an episode ends: what the Python benchmark times through Gymnasium.
 pub fn seconds_for<E: Sim>(env: &mut E, steps: usize, action: &[E::Act]) -> f64 {
-    let action = E::action(action);
+    let action = env.action(action);
     let mut seed = 0;
     env.reset(seed);
     let start = Instant::now();

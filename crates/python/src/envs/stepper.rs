@@ -46,13 +46,6 @@ impl<E: Sim> Stepped<E> {
     }
 }
 
-/// The flat observation of `observation`.
-pub fn flat<E: Sim>(observation: &E::Observation) -> Vec<E::Obs> {
-    let mut out = vec![E::Obs::default(); E::OBS_LEN];
-    E::write_observation(observation, &mut out);
-    out
-}
-
 impl<E: Sim> Stepper<E> {
     pub fn new(env: E) -> Self {
         Self {
@@ -64,19 +57,22 @@ impl<E: Sim> Stepper<E> {
     /// Starts an episode from scenario `seed`.
     pub fn reset(&mut self, seed: u64) -> Vec<E::Obs> {
         self.running = true;
-        flat::<E>(&self.env.reset(seed))
+        let observation = self.env.reset(seed);
+        self.env.observation(&observation)
     }
 
-    /// One control step, or an error if no episode is running.
+    /// One control step, or an error if no episode is running. `action` is
+    /// [`Sim::action_len`] long (checked by the caller).
     pub fn step(&mut self, action: &[E::Act]) -> PyResult<Stepped<E>> {
         if !self.running {
             return Err(pyo3::exceptions::PyRuntimeError::new_err(
                 "no episode is running (it ended, or never started): call reset() first",
             ));
         }
-        let step = self.env.step(&E::action(action));
+        let action = self.env.action(action);
+        let step = self.env.step(&action);
         self.running = !(step.terminated || step.truncated);
-        let mut s = stepped::<E>(&step);
+        let mut s = stepped(&self.env, &step);
         if !self.running {
             s.outcome = Some(self.env.outcome());
         }
@@ -84,10 +80,10 @@ impl<E: Sim> Stepper<E> {
     }
 }
 
-/// A step's results, flattened.
-pub fn stepped<E: Sim>(step: &Step<E::Observation>) -> Stepped<E> {
+/// `env`'s step's results, flattened.
+pub fn stepped<E: Sim>(env: &E, step: &Step<E::Observation>) -> Stepped<E> {
     Stepped {
-        observation: flat::<E>(&step.observation),
+        observation: env.observation(&step.observation),
         reward: step.reward,
         terminated: step.terminated,
         truncated: step.truncated,

@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::Sim;
-use super::stepper::{flat, stepped};
+use super::stepper::stepped;
 
 /// One environment of the vector and where its episodes stand.
 struct Slot<E: Sim> {
@@ -25,7 +25,8 @@ pub fn next_seed(seed: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// A whole batch's step: observations `[N, OBS_LEN]` row-major, rewards and flags `[N]`.
+/// A whole batch's step: observations `[N, n]` row-major (`n` an environment's
+/// [`Sim::observation_len`]), rewards and flags `[N]`.
 pub struct Batch<E: Sim> {
     pub observations: Vec<E::Obs>,
     pub rewards: Vec<f64>,
@@ -67,7 +68,7 @@ impl<E: Sim> VecStepper<E> {
         self.slots.par_iter().map(|slot| &slot.env)
     }
 
-    /// Resets environment i with `seeds[i]`; observations `[N, OBS_LEN]`.
+    /// Resets environment i with `seeds[i]`; observations `[N, n]`.
     pub fn reset(&mut self, seeds: &[u64]) -> Vec<E::Obs> {
         let rows: Vec<Vec<E::Obs>> = self
             .slots
@@ -76,32 +77,38 @@ impl<E: Sim> VecStepper<E> {
             .map(|(slot, &seed)| {
                 slot.seed = seed;
                 slot.ended = false;
-                flat::<E>(&slot.env.reset(seed))
+                let observation = slot.env.reset(seed);
+                slot.env.observation(&observation)
             })
             .collect();
         rows.concat()
     }
 
-    /// Steps environment i with row i of `actions` (`[N, ACT_LEN]` row-major), or resets it
-    /// if its last step ended its episode.
+    /// Steps environment i with row i of `actions` (`[N, m]` row-major, `m` an environment's
+    /// [`Sim::action_len`], checked by the caller), or resets it if its last step ended its
+    /// episode.
     pub fn step(&mut self, actions: &[E::Act]) -> Batch<E> {
+        let width = self.first().action_len();
         let rows: Vec<_> = self
             .slots
             .par_iter_mut()
-            .zip(actions.par_chunks(E::ACT_LEN))
+            .zip(actions.par_chunks(width))
             .map(|(slot, action)| {
                 if slot.ended {
                     slot.seed = next_seed(slot.seed);
                     slot.ended = false;
-                    return (flat::<E>(&slot.env.reset(slot.seed)), 0.0, false, false);
+                    let observation = slot.env.reset(slot.seed);
+                    return (slot.env.observation(&observation), 0.0, false, false);
                 }
-                let s = stepped::<E>(&slot.env.step(&E::action(action)));
+                let action = slot.env.action(action);
+                let step = slot.env.step(&action);
+                let s = stepped(&slot.env, &step);
                 slot.ended = s.terminated || s.truncated;
                 (s.observation, s.reward, s.terminated, s.truncated)
             })
             .collect();
         let mut batch = Batch {
-            observations: Vec::with_capacity(rows.len() * E::OBS_LEN),
+            observations: Vec::with_capacity(rows.len() * self.first().observation_len()),
             rewards: Vec::with_capacity(rows.len()),
             terminated: Vec::with_capacity(rows.len()),
             truncated: Vec::with_capacity(rows.len()),

@@ -15,6 +15,7 @@ use kestrel_tasks::{GaitTask, HoverTask, Task};
 
 use super::{Built, replay};
 use crate::errors::{runtime_error, value_error};
+use crate::joints::ActuatedJoints;
 use crate::{arrays, convert, pools, wire};
 
 /// A batch's returns (`[N]`) and their gradients (`[N, dim]`), as numpy arrays.
@@ -274,8 +275,9 @@ task_class!(
     {
         /// The joint targets the gait of `params` sends at each control step of an episode
         /// `seconds` long (default: the held-out `env.episode_s`), as float32
-        /// `[steps, 12]`, exactly the values an episode computes; row 0 is the starting
-        /// posture. `ValueError` if `params` are not a valid gait.
+        /// `[steps, n]` (`n` the robot's actuated joints, in the environment's action
+        /// order), exactly the values an episode computes; row 0 is the starting posture.
+        /// `ValueError` if `params` are not a valid gait.
         #[pyo3(signature = (params, seconds=None))]
         fn gait_targets<'py>(
             &self,
@@ -287,36 +289,40 @@ task_class!(
             let objective = self.0.task.gait();
             let steps = replay::steps_in(objective.env_config(), seconds)?;
             let targets = replay::gait_targets(objective, &params, steps).map_err(value_error)?;
-            let flat: Vec<f32> = targets.into_iter().flatten().collect();
-            PyArray1::from_vec(py, flat).reshape([steps, 12])
+            let joints = ActuatedJoints::of(objective.robot());
+            let flat: Vec<f32> = targets.iter().flat_map(|t| joints.pick(t)).collect();
+            PyArray1::from_vec(py, flat).reshape([steps, joints.len()])
         }
 
-        /// The posture (float32 `[12]`) the gait of `params` starts an episode standing in.
+        /// The posture (float32 `[n]`, as a row of `gait_targets`) the gait of `params`
+        /// starts an episode standing in.
         fn starting_posture<'py>(
             &self,
             py: Python<'py>,
             params: PyArrayLike1<'py, f64, AllowTypeChange>,
         ) -> PyResult<Bound<'py, PyArray1<f32>>> {
             let params = arrays::vector("params", &params, Some(self.dim()))?;
-            let posture =
-                replay::starting_posture(self.0.task.gait(), &params).map_err(value_error)?;
-            Ok(PyArray1::from_slice(py, &posture))
+            let objective = self.0.task.gait();
+            let posture = replay::starting_posture(objective, &params).map_err(value_error)?;
+            let joints = ActuatedJoints::of(objective.robot());
+            Ok(PyArray1::from_iter(py, joints.pick(&posture)))
         }
 
         /// What a replay of the held-out episodes in another engine needs, as a dict: the
-        /// URDF, each leg joint's servo (name, effort, no-load speed, damping, limits, kp,
-        /// kd) in target order, the armature, time steps, friction range, fall rule, body
-        /// frame, hip centre, feet and the loader's warnings.
+        /// URDF, each actuated leg joint's servo (name, effort, no-load speed, damping,
+        /// limits, kp, kd) in target order, the armature, time steps, friction range, fall
+        /// rule, body frame, hip centre, feet and the loader's warnings.
         fn replay_setup<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
             convert::to_python(py, &replay::replay_setup(self.0.task.gait()))
         }
 
-        /// kestrel's episode of `targets` (`[steps, 12]`, one row per control step) under the
-        /// held-out settings on flat ground with friction `friction` (default: the middle of
-        /// `env.friction`), starting standing in `initial` (default: row 0), until the
-        /// targets run out or the robot falls. A dict: `metrics` (the env's), `friction`,
-        /// and per observation (the reset, then every step) `time_s`, `hip_position_m`
-        /// `[n, 3]`, `roll_pitch_deg` `[n, 2]` and `joint_positions` `[n, 12]`.
+        /// kestrel's episode of `targets` (`[steps, n]`, one row per control step, as
+        /// `gait_targets` gives them) under the held-out settings on flat ground with
+        /// friction `friction` (default: the middle of `env.friction`), starting standing in
+        /// `initial` (`[n]`, default: row 0), until the targets run out or the robot falls.
+        /// A dict: `metrics` (the env's), `friction`, and per observation (the reset, then
+        /// every step) `time_s`, `hip_position_m` `[T, 3]`, `roll_pitch_deg` `[T, 2]` and
+        /// `joint_positions` `[T, n]`.
         #[pyo3(signature = (targets, initial=None, friction=None))]
         fn play<'py>(
             &self,
@@ -325,29 +331,27 @@ task_class!(
             initial: Option<PyArrayLike1<'py, f32, AllowTypeChange>>,
             friction: Option<f32>,
         ) -> PyResult<Bound<'py, PyDict>> {
-            let (flat, rows) = arrays::matrix("targets", &targets, 12)?;
+            let objective = self.0.task.gait();
+            let joints = ActuatedJoints::of(objective.robot());
+            let (flat, rows) = arrays::matrix("targets", &targets, joints.len())?;
             if rows == 0 {
                 return Err(value_error("targets must have at least one row"));
             }
             let targets: Vec<[f32; 12]> = flat
-                .chunks_exact(12)
-                .map(|row| std::array::from_fn(|i| row[i]))
+                .chunks_exact(joints.len())
+                .map(|row| joints.spread(row))
                 .collect();
             let initial = match initial {
-                Some(q) => {
-                    let q = arrays::vector("initial", &q, Some(12))?;
-                    std::array::from_fn(|i| q[i])
-                }
+                Some(q) => joints.spread(&arrays::vector("initial", &q, Some(joints.len()))?),
                 None => targets[0],
             };
-            let objective = self.0.task.gait();
             let config = objective.env_config();
             let friction = replay::friction_or_middle(config, friction)?;
             let flat_ground = replay::flat_config(config, friction, rows)?;
             let played = py
                 .detach(|| replay::play(objective.robot(), flat_ground, initial, &targets))
                 .map_err(value_error)?;
-            played_dict(py, &played, friction)
+            played_dict(py, &played, joints, friction)
         }
     }
 );
@@ -356,6 +360,7 @@ task_class!(
 fn played_dict<'py>(
     py: Python<'py>,
     played: &replay::Played,
+    joints: ActuatedJoints,
     friction: f32,
 ) -> PyResult<Bound<'py, PyDict>> {
     let obs = &played.observations;
@@ -366,7 +371,10 @@ fn played_dict<'py>(
         .iter()
         .flat_map(|o| o.roll_pitch.map(f32::to_degrees))
         .collect();
-    let q: Vec<f32> = obs.iter().flat_map(|o| o.joint_positions).collect();
+    let q: Vec<f32> = obs
+        .iter()
+        .flat_map(|o| joints.pick(&o.joint_positions))
+        .collect();
     let out = PyDict::new(py);
     out.set_item("metrics", convert::to_python(py, &played.metrics)?)?;
     out.set_item("friction", friction)?;
@@ -381,7 +389,7 @@ fn played_dict<'py>(
     )?;
     out.set_item(
         "joint_positions",
-        PyArray1::from_vec(py, q).reshape([n, 12])?,
+        PyArray1::from_vec(py, q).reshape([n, joints.len()])?,
     )?;
     Ok(out)
 }

@@ -168,8 +168,9 @@ pub struct ReplaySetup {
     /// Its format: `urdf`, or `mjcf` (whose own free joint is the floating base, and whose
     /// own actuators the replay replaces by the servo model).
     pub robot_format: RobotFormat,
-    /// The 12 leg servos, legs in front-left, front-right, rear-left, rear-right order, three
-    /// joints each from the body outwards: the order of the targets.
+    /// The actuated leg joints' servos, legs in front-left, front-right, rear-left,
+    /// rear-right order, each leg's joints from the body outwards (three, or two without
+    /// abduction): the order of the targets.
     pub servos: Vec<JointServo>,
     /// The servos' torque-speed line is on (off: a constant cap of `effort`).
     pub servo_line: bool,
@@ -212,8 +213,8 @@ pub fn replay_setup(objective: &GaitObjective) -> ReplaySetup {
     let model = &robot.model;
     let legs = &robot.legs;
     let joints = legs.legs.iter().flat_map(|leg| leg.joints);
-    // Actuated joints only: a leg without abduction has no joint for a replay to drive
-    // (its targets keep the absent slot, held at 0).
+    // Actuated joints only: a leg without abduction has no joint for a replay to drive,
+    // and no entry in the targets Python sees.
     let servos = joints
         .zip(&robot.servos)
         .filter_map(|(j, s)| Some((j?, s)))
