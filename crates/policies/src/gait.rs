@@ -201,7 +201,12 @@ impl GaitLocus {
     /// The foot target of one leg at phase `phase` in [0, 1) (0 = touch-down at the front of
     /// the locus), as (forward, outward, up) offsets from its hip.
     pub fn foot_offset(&self, front: bool, phase: Real) -> Vector {
-        let (x, z) = self.along_locus(front, phase);
+        self.offset_along(front, self.along_locus(front, phase))
+    }
+
+    /// The foot target, as [`Self::foot_offset`], of a foot at `(x, z)` along its locus
+    /// ([`Self::along_locus`]).
+    pub fn offset_along(&self, front: bool, (x, z): (Real, Real)) -> Vector {
         let (x0, y0, body) = if front {
             (
                 self.front_locus_x,

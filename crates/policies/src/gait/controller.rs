@@ -141,10 +141,11 @@ impl GaitController {
     /// The foot target of leg `l` at time `t`, in the base frame.
     pub fn foot_target(&self, l: usize, t: Real) -> Vector {
         let phase = t / self.locus.period + self.phase_offset[l];
-        let o = self.locus.foot_offset(self.front[l], phase);
+        let along = self.locus.along_locus(self.front[l], phase);
+        let o = self.locus.offset_along(self.front[l], along);
         let mut body = Vector::new(o.x, self.side[l] * o.y, o.z);
         if let Some(turn) = &self.turn {
-            let (x, _) = self.locus.along_locus(self.front[l], phase);
+            let (x, _) = along;
             let [ahead, left] = turn.nominal[l];
             body.x -= turn.curvature_per_m * left * x;
             body.y += turn.curvature_per_m * ahead * x;

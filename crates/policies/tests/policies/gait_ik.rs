@@ -107,8 +107,21 @@ fn default_gait_is_within_the_workspace_of_each_robot() {
     for path in robots {
         let r = robot(&path);
         let locus = GaitLocus::default_for(&r.legs);
-        let mut g = GaitController::new(&r.legs, locus).unwrap();
-        for i in 0..200 {
+        feet_reach_their_targets(&r, locus, 200, &path);
+    }
+}
+
+/// Drives `r` with `locus` for `samples` control instants 1/100 of a period apart and
+/// asserts every foot reaches its target within 1 mm; the joint targets of each instant.
+fn feet_reach_their_targets(
+    r: &QuadrupedRobot,
+    locus: GaitLocus,
+    samples: usize,
+    label: &str,
+) -> Vec<[f32; 12]> {
+    let mut g = GaitController::new(&r.legs, locus).unwrap();
+    (0..samples)
+        .map(|i| {
             let t = locus.period * i as f32 / 100.0;
             let q = g.targets(t);
             for (l, leg) in r.legs.legs.iter().enumerate() {
@@ -116,10 +129,11 @@ fn default_gait_is_within_the_workspace_of_each_robot() {
                     .chain
                     .foot_position([q[3 * l], q[3 * l + 1], q[3 * l + 2]]);
                 let err = foot.distance(g.foot_target(l, t));
-                assert!(err < 1e-3, "{path} leg {l} t {t}: {err}");
+                assert!(err < 1e-3, "{label} leg {l} t {t}: {err}");
             }
-        }
-    }
+            q
+        })
+        .collect()
 }
 
 #[test]
@@ -241,17 +255,9 @@ fn the_default_gait_of_legs_without_abduction_keeps_the_feet_in_their_planes() {
     assert_eq!(fixed[0], ("front_locus_y", locus.front_locus_y));
     assert_eq!(fixed[1], ("rear_locus_y", locus.rear_locus_y));
     assert!(GaitLocus::lateral_fixed(&robot(&aibo()).legs).is_none());
-    let mut g = GaitController::new(&r.legs, locus).unwrap();
-    for i in 0..100 {
-        let t = locus.period * i as f32 / 100.0;
-        let q = g.targets(t);
-        for (l, leg) in r.legs.legs.iter().enumerate() {
-            let foot = leg
-                .chain
-                .foot_position([q[3 * l], q[3 * l + 1], q[3 * l + 2]]);
-            let err = foot.distance(g.foot_target(l, t));
-            assert!(err < 1e-3, "leg {l} t {t}: {err}");
-            assert_eq!(q[3 * l], 0.0);
+    for q in feet_reach_their_targets(&r, locus, 100, "two-joint") {
+        for l in 0..4 {
+            assert_eq!(q[3 * l], 0.0, "the absent abduction slot stays at 0");
         }
     }
 }
