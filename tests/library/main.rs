@@ -4,6 +4,7 @@
 mod episode_length;
 mod hover_physics;
 mod quadruped_fidelity;
+mod rapier_fk_inputs;
 mod rapier_patch;
 mod readme_example;
 mod time_to_gait;

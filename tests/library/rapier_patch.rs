@@ -23,7 +23,7 @@ use kestrel_sim::{Observer, Step, run_episode};
 use rapier3d::prelude::*;
 
 /// FNV-1a over the bits of every observation.
-struct Digest(u64);
+pub(crate) struct Digest(pub(crate) u64);
 
 impl Digest {
     fn add(&mut self, word: u32) {
@@ -135,7 +135,7 @@ fn patched_rapier_steps_quadrupeds_to_upstream_bits() {
 
 /// Each case's (name, measured digest, upstream digest): every mismatch is listed with the
 /// digest measured (the value to record, PATCHES.md).
-fn assert_upstream_bits(cases: &[(&str, u64, u64)]) {
+pub(crate) fn assert_upstream_bits(cases: &[(&str, u64, u64)]) {
     let wrong: Vec<String> = cases
         .iter()
         .filter(|(_, measured, upstream)| measured != upstream)
@@ -153,7 +153,7 @@ fn assert_upstream_bits(cases: &[(&str, u64, u64)]) {
 /// Folds the bits of a world into `digest`: every body's pose and velocity, and each
 /// multibody's generalized accelerations and velocities, its mass matrix's LU factors, every
 /// body Jacobian and, if `with_inverse_inertia`, the per-dof inverse inertia.
-fn world_digest(world: &PhysicsWorld, digest: &mut Digest, with_inverse_inertia: bool) {
+pub(crate) fn world_digest(world: &PhysicsWorld, digest: &mut Digest, with_inverse_inertia: bool) {
     let mut add = |xs: &mut dyn Iterator<Item = f32>| xs.for_each(|x| digest.add(x.to_bits()));
     for (_, body) in world.bodies.iter() {
         let (t, r, v, w) = (
@@ -186,7 +186,7 @@ fn world_digest(world: &PhysicsWorld, digest: &mut Digest, with_inverse_inertia:
 }
 
 /// A spinning box of half-size `half` (its density grows with its size).
-fn spinning_box(world: &mut PhysicsWorld, at: [f32; 3], half: f32) -> RigidBodyHandle {
+pub(crate) fn spinning_box(world: &mut PhysicsWorld, at: [f32; 3], half: f32) -> RigidBodyHandle {
     let body = RigidBodyBuilder::dynamic()
         .translation(Vector::new(at[0], at[1], at[2]))
         .angvel(Vector::new(0.3, -0.7, 0.5));
@@ -194,7 +194,7 @@ fn spinning_box(world: &mut PhysicsWorld, at: [f32; 3], half: f32) -> RigidBodyH
     world.insert(body, shape).0
 }
 
-fn with_ground() -> PhysicsWorld {
+pub(crate) fn with_ground() -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
     world.insert(
         RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5, 0.0)),
@@ -204,7 +204,11 @@ fn with_ground() -> PhysicsWorld {
 }
 
 /// `y`-axis offsets for a joint between a parent above and a child below.
-fn hanging<J: Into<GenericJoint>>(joint: J, parent_y: f32, child_y: f32) -> GenericJoint {
+pub(crate) fn hanging<J: Into<GenericJoint>>(
+    joint: J,
+    parent_y: f32,
+    child_y: f32,
+) -> GenericJoint {
     let mut joint = joint.into();
     joint.set_local_anchor1(Vector::new(0.0, parent_y, 0.0));
     joint.set_local_anchor2(Vector::new(0.0, child_y, 0.0));
