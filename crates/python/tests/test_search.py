@@ -117,9 +117,19 @@ def test_an_evaluator_that_fails_stops_the_search_with_its_exception_and_a_resum
 def test_ctrl_c_stops_the_search_resumably_and_python_gets_the_signal_back(hover_toml, tmp_path):
     out = tmp_path / "run"
     short = {"env.episode_steps": 50}
-    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+
+    def ctrl_c_once_under_way() -> None:
+        # Once the first iteration's checkpoint is written, not at a fixed delay that a loaded
+        # machine may spend still setting up.
+        deadline = time.monotonic() + 60
+        while not (out / "checkpoint.toml").is_file() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=ctrl_c_once_under_way, daemon=True).start()
+    # 2000 iterations (about a minute here): a lost Ctrl-C fails the test instead of hanging it.
     with pytest.raises(KeyboardInterrupt, match="--resume"):
-        kestrel_rl.search(hover_toml, out=out, overrides={**short, "search.iterations": 10**6})
+        kestrel_rl.search(hover_toml, out=out, overrides={**short, "search.iterations": 2000})
     assert (out / "checkpoint.toml").is_file() and not (out / "summary.json").exists()
     # Python's own handler is back, and kestrel's "a second Ctrl-C exits" is not armed.
     for _ in range(2):
