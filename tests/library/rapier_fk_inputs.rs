@@ -85,18 +85,16 @@ fn edit(
 
 #[test]
 fn a_step_sees_every_change_made_between_steps() {
-    let edited = edited_world_digest(Edits::BetweenSteps);
+    let (edited, unedited) = (
+        edited_world_digest(Edits::BetweenSteps),
+        edited_world_digest(Edits::None),
+    );
     assert_upstream_bits(&[
         ("edited between steps", edited, 0xdfd6_a1e3_7f3b_39e7),
-        (
-            "not edited",
-            edited_world_digest(Edits::None),
-            0x9f16_7b03_cd7d_bb74,
-        ),
+        ("not edited", unedited, 0x9f16_7b03_cd7d_bb74),
     ]);
     assert_ne!(
-        edited,
-        edited_world_digest(Edits::None),
+        edited, unedited,
         "the edits change nothing, so they check nothing"
     );
 }
